@@ -104,7 +104,7 @@ def pose_to_twist(rot: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, float]:
     return np.concatenate([np.zeros(3), nu]), dist
 
 
-def _pose_of(row: Mapping[str, float], cols: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
+def table_pose(row: Mapping[str, float], cols: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
     """Return (R, p) of a twist-encoded pose stored in row under cols (6 twist cols + TH)."""
     return twist_pose([row[c] for c in cols[:6]], row[cols[6]])
 
@@ -159,7 +159,7 @@ def pin_inertia(row: Mapping[str, float]) -> pin.Inertia:
     Lever = COM position p_M (m) in the body frame; rotational inertia about the COM
     re-expressed in the body frame: R_M I_c R_M^T (kg m^2).
     """
-    r_m, p_m = _pose_of(row, M_COLS)
+    r_m, p_m = table_pose(row, M_COLS)
     return pin.Inertia(float(row["MASS"]), p_m, r_m @ com_inertia(row) @ r_m.T)
 
 
@@ -217,7 +217,7 @@ def pinocchio_model(robot: Mapping[int, Mapping[str, float]], spat_ag: Sequence[
     pin_id = {0: 0}
     for i in preorder(robot):
         row = robot[i]
-        r_f, p_f = _pose_of(row, F_COLS)
+        r_f, p_f = table_pose(row, F_COLS)
         joint = pin_joint([row[c] for c in S_COLS])
         pin_id[i] = model.addJoint(pin_id[int(row["PARENT"])], joint, pin.SE3(r_f, p_f), joint_name(i))
         model.appendBodyToJoint(pin_id[i], pin_inertia(row), pin.SE3.Identity())

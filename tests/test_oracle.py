@@ -162,7 +162,7 @@ def world_poses(robot: oracle.Robot, q: np.ndarray) -> dict[int, tuple[np.ndarra
     poses = {0: (np.eye(3), np.zeros(3))}
     for i in sorted(robot):
         r_par, p_par = poses[int(robot[i]["PARENT"])]
-        r_f, p_f = oracle.twist_pose([robot[i][c] for c in oracle.F_COLS[:6]], robot[i]["F_TH"])
+        r_f, p_f = oracle.table_pose(robot[i], oracle.F_COLS)
         r_q, p_q = oracle.joint_pose(robot[i], q[i - 1])
         r_joint, p_joint = r_par @ r_f, r_par @ p_f + p_par
         poses[i] = (r_joint @ r_q, r_joint @ p_q + p_joint)
@@ -184,7 +184,7 @@ def com_jacobians(robot: oracle.Robot, q: np.ndarray) -> dict[int, tuple[np.ndar
     result = {}
     for i in robot:
         r_i, p_i = poses[i]
-        com = r_i @ oracle.twist_pose([robot[i][c] for c in oracle.M_COLS[:6]], robot[i]["M_TH"])[1] + p_i
+        com = r_i @ oracle.table_pose(robot[i], oracle.M_COLS)[1] + p_i
         j_p, j_w = np.zeros((3, len(robot))), np.zeros((3, len(robot)))
         for j in ancestors(robot, i):
             r_j, p_j = poses[j]
@@ -200,7 +200,7 @@ def table_mass_matrix(robot: oracle.Robot, q: np.ndarray) -> np.ndarray:
     poses, jacobians = world_poses(robot, q), com_jacobians(robot, q)
     mass = np.zeros((len(robot), len(robot)))
     for i, (j_p, j_w) in jacobians.items():
-        r_m, _ = oracle.twist_pose([robot[i][c] for c in oracle.M_COLS[:6]], robot[i]["M_TH"])
+        r_m, _ = oracle.table_pose(robot[i], oracle.M_COLS)
         r_c = poses[i][0] @ r_m
         mass += robot[i]["MASS"] * j_p.T @ j_p + j_w.T @ r_c @ oracle.com_inertia(robot[i]) @ r_c.T @ j_w
     return mass
@@ -284,8 +284,9 @@ def acrobot_closed_form(q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.nd
     """Return (M, b) of the acrobot: point masses 1 kg at the ends of two 0.5 m links.
 
     Angles from the downward vertical (q = 0 hangs along -y), q2 relative to link 1;
-    gravity 9.81 m/s^2 along -y.  With l = 0.5, m = 1: positions
-    x1 = l (s1, -c1), x2 = x1 + l (s12, -c12); M11 = m l^2 (2 + 2 c2) ... (standard form).
+    gravity 9.81 m/s^2 along -y.  Positions x1 = l1 (s1, -c1), x2 = l1 (s1, -c1) + lc2 (s12, -c12);
+    M from the kinetic energy, C v from its Christoffel symbols, g = dV/dq with
+    V = -g (m1 lc1 c1 + m2 (l1 c1 + lc2 c12)).
     """
     m1 = m2 = 1.0
     l1 = lc1 = lc2 = 0.5
