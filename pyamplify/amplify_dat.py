@@ -179,14 +179,17 @@ class _Parser:
         """Consume the next token; end of file inside a statement is an error."""
         tok = self.peek()
         if tok is None:
-            raise self.error(f"statement starting on line {self.stmt_line} is not terminated",
-                             None, fix="end the statement with ';'")
+            raise DataError(f"statement starting on line {self.stmt_line} is not terminated",
+                            file=f"{self.path}:{self.stmt_line}", field=self.stmt_field,
+                            fix="end the statement with ';'")
         self.pos += 1
         return tok
 
     def expect(self, text: str, fix: str) -> Token:
         """Consume a token that must be ``text``."""
         tok = self.next()
+        if tok.kind == "word" and tok.text in _KEYWORDS:
+            raise self.keyword_error(tok)
         if tok.text != text:
             raise self.error(f"expected {text!r}, found {tok.text!r}", tok, fix)
         return tok
@@ -201,12 +204,16 @@ class _Parser:
         line = tok.line if tok else (self.tokens[-1].line if self.tokens else 1)
         return DataError(message, file=f"{self.path}:{line}", field=self.stmt_field, fix=fix)
 
+    def keyword_error(self, tok: Token) -> DataError:
+        """A statement keyword found inside a statement: the ';' before it is missing."""
+        return self.error(f"{tok.text!r} inside the statement starting on line "
+                          f"{self.stmt_line}", tok, fix="end that statement with ';'")
+
     def value(self) -> Label:
         """A number or a symbol."""
         tok = self.next()
         if tok.kind == "word" and tok.text in _KEYWORDS:
-            raise self.error(f"{tok.text!r} inside the statement starting on line "
-                             f"{self.stmt_line}", tok, fix="end that statement with ';'")
+            raise self.keyword_error(tok)
         if tok.kind == "punct":
             raise self.error(f"expected a number or a name, found {tok.text!r}", tok,
                              fix="check the statement's syntax")
