@@ -304,7 +304,10 @@ class _Parser:
             return
         while not self.at(";"):
             self.block(stmt)
-        self.next()
+        end = self.next()
+        if not stmt.entries:
+            raise self.error("template without data", end,
+                             fix="give the rows after the template, or write 'param NAME;'")
 
     def block(self, stmt: Statement) -> None:
         """One template and the list or table that follows it."""
@@ -500,7 +503,7 @@ def _json_index(key: Key) -> Label | list[Label]:
     return key[0] if len(key) == 1 else list(key)
 
 
-def _json_member(value: Label, stmt: Statement) -> Label:
+def _json_member(value: Label, stmt: Statement, source: Path) -> Label:
     """A member of a set that is not indexed, safe from the reader's int()/float()."""
     if isinstance(value, float):
         return "inf" if value == math.inf else "-inf" if value == -math.inf else repr(value)
@@ -510,15 +513,16 @@ def _json_member(value: Label, stmt: Statement) -> Label:
         except ValueError:
             return value
         raise DataError(f"symbol {value!r} would be read back from JSON as a number",
-                        file=f"{stmt.name} (line {stmt.line})", field=f"set {stmt.name}",
+                        file=f"{source}:{stmt.line}", field=f"set {stmt.name}",
                         fix="rename the symbol in the source file")
     return value
 
 
-def _json_set(stmt: Statement) -> list:
+def _json_set(stmt: Statement, source: Path) -> list:
     """A set as a list of members, or an indexed set as index/value items."""
     if not stmt.indexed_set:
-        return [_json_member(m[0], stmt) if len(m) == 1 else [_json_member(x, stmt) for x in m]
+        return [_json_member(m[0], stmt, source) if len(m) == 1
+                else [_json_member(x, stmt, source) for x in m]
                 for m in stmt.members[()]]
     return [{"index": _json_index(index), "value": [x for m in members for x in m]}
             for index, members in stmt.members.items()]
@@ -533,7 +537,7 @@ def _json_param(stmt: Statement) -> Label | list:
 
 def to_pyomo_json(data: AmplData) -> dict:
     """The data as a Pyomo JSON document (a dict for ``json.dump``)."""
-    return {s.pyomo_name: _json_set(s) if s.kind == "set" else _json_param(s)
+    return {s.pyomo_name: _json_set(s, data.source) if s.kind == "set" else _json_param(s)
             for s in data.statements}
 
 

@@ -152,6 +152,7 @@ BAD = {
     "missing_semicolon": ("param a := 1\nparam b := 2;\n", 2, "'param' inside"),
     "statement": ("table t := 1;\n", 1, "unknown statement"),
     "text": ("param a := 1 @;\n", 1, "unexpected text"),
+    "empty_template": ("param a := [*]\n;\n", 2, "template without data"),
 }
 
 
@@ -164,6 +165,13 @@ def test_malformed_input(tmp_path, case):
         parse_amplify_dat(path)
     message = str(err.value)
     assert f"bad.dat:{line}" in message and words in message and "fix:" in message
+
+
+def test_json_refuses_numeric_symbol(tmp_path):
+    path = tmp_path / "sym.dat"
+    path.write_text("set S := a inf;\n")
+    with pytest.raises(DataError, match="sym.dat:1"):
+        import_amplify(path, tmp_path)
 
 
 def test_no_outputs_for_bad_file(tmp_path):
