@@ -16,7 +16,8 @@ Writes the same data twice, with the AMPL names and index order kept:
 
 Conventions shared by both outputs, so that both instantiate identical data:
 
-* seeds ``var NAME`` become params ``NAME_seed``; a declared-but-empty ``param NAME;`` is
+* seeds ``var NAME`` become params ``NAME_seed`` (``ODE_hK`` -> ``h_seed``, ``I`` -> ``iota_seed``:
+  the model names these variables by their paper symbols h and iota); a declared-but-empty ``param NAME;`` is
   omitted;
 * integral numbers become ints (``19.`` -> 19), other numbers stay floats (so grid
   labels such as ``0.2`` keep their exact float value);
@@ -84,6 +85,9 @@ class Token(NamedTuple):
     value: Label
 
 
+
+SEED_NAMES = {"ODE_hK": "h", "I": "iota"}  # Amplify variable -> pyamplify variable
+
 @dataclass
 class Statement:
     """One param, set or seed, with every index resolved."""
@@ -98,8 +102,10 @@ class Statement:
 
     @property
     def pyomo_name(self) -> str:
-        """Name in the Pyomo data: seeds get the suffix ``_seed``."""
-        return f"{self.name}_seed" if self.kind == "seed" else self.name
+        """Name in the Pyomo data: seeds get the suffix ``_seed`` (paper symbols, SEED_NAMES)."""
+        if self.kind != "seed":
+            return self.name
+        return f"{SEED_NAMES.get(self.name, self.name)}_seed"
 
     @property
     def dimen(self) -> int | None:

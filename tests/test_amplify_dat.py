@@ -128,7 +128,7 @@ def test_tropic_values(converted):
 def test_other_forms(converted):
     _, spot, _ = converted["spot-col3"]
     assert spot["f_seed"][1, 3, 0] == ("int", 55)
-    assert spot["ODE_hK_seed"]["RK", 49] == ("float", 0.02)
+    assert spot["h_seed"]["RK", 49] == ("float", 0.02)
     _, grasp, grasp_js = converted["grasp-gurobi"]
     assert grasp["DAT_MODULES"] == grasp_js["DAT_MODULES"] == [("str", "GRASP")]
     assert grasp["tol_det"] == ("float", 1e-5)
