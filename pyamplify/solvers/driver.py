@@ -190,7 +190,7 @@ def _unsupported_message(reason: str, text: str) -> str:
     elif "Piecewise" in reason:
         codes = [64]
     else:
-        return f"the .nl reader failed: {reason}"
+        return f"the .nl reader failed ({reason}); the file may be truncated or corrupt"
     name, fix = UNSUPPORTED_OPCODES.get(codes[0], (f"operator o{codes[0]}", "rewrite it"))
     return f"{name} is not supported by the .nl reader: {fix}"
 
