@@ -1,0 +1,96 @@
+"""The AMPL ``problem`` statement made explicit: which objective, variables and constraints
+form the NLP. Variables not named are fixed at their current value (the seed, else 0);
+constraints not named are dropped. Then a linear presolve, as AMPL's: linear constraints of
+the problem (its own and the core's LINEAR_CONSTRAINTS) with one free variable become bounds
+on it (a fixed value when the bounds meet), those with none are checked and dropped; this
+repeats until nothing changes. Every route to a solver then sees the same NLP, including
+Pyomo's legacy ``SolverFactory('ipopt')`` / ``pyomo solve``, whose NL writer skips presolve.
+
+Call ``problem(model, ...)`` last in a problem file: it appends a BuildAction that applies
+the statement when the instance is created, so every route (Python, ``pyomo solve``) gets it.
+"""
+from __future__ import annotations
+
+from pyomo.environ import BuildAction, Constraint, Objective, Var, value
+from pyomo.repn import generate_standard_repn
+
+from pyamplify.errors import ModelError
+
+
+def problem(model, objective: str, variables: list[str], constraints: list[str]) -> None:
+    """Declare the NLP of ``model``: one objective, the free variables and the constraints."""
+    spec = (objective, tuple(variables), tuple(constraints))
+    model.PROBLEM = BuildAction(rule=lambda m: apply_problem(m, *spec))
+
+
+def _check_names(m, names, ctype, what: str) -> None:
+    known = {c.local_name for c in m.component_objects(ctype, descend_into=False)}
+    unknown = [n for n in names if n not in known]
+    if unknown:
+        raise ModelError(f"problem names unknown {what} {unknown}; the model has {sorted(known)}")
+
+
+def apply_problem(m, objective: str, variables, constraints) -> None:
+    """Fix, deactivate and presolve instance ``m`` according to the problem statement."""
+    _check_names(m, [objective], Objective, "objective")
+    _check_names(m, variables, Var, "variables")
+    _check_names(m, constraints, Constraint, "constraints")
+    for obj in m.component_objects(Objective, descend_into=False):
+        obj.activate() if obj.local_name == objective else obj.deactivate()
+    for var in m.component_objects(Var, descend_into=False):
+        if var.local_name not in variables:
+            for vd in var.values():
+                vd.fix(vd.value if vd.value is not None else 0.0)
+    presolvable = []
+    for con in m.component_objects(Constraint, descend_into=False):
+        if con.local_name not in constraints:
+            con.deactivate()
+        elif con.local_name not in m.CORE_CONSTRAINTS or con.local_name in m.LINEAR_CONSTRAINTS:
+            presolvable += list(con.values())
+    linear_presolve(presolvable)
+
+
+def linear_presolve(rows: list) -> None:
+    """Sweep the rows until no single-free-variable linear row is left (see module doc)."""
+    changed = True
+    while changed:
+        changed = False
+        for cd in rows:
+            if cd.active and _presolve_row(cd):
+                changed = True
+
+
+def _presolve_row(cd) -> bool:
+    """Presolve one row; True if it was removed (its variable got bounds or a value)."""
+    repn = generate_standard_repn(cd.body, compute_values=True, quadratic=False)
+    if not repn.is_linear():
+        return False
+    free = [(x, a) for x, a in zip(repn.linear_vars, repn.linear_coefs) if a != 0]
+    lo, hi = [None if b is None else value(b) - repn.constant for b in (cd.lower, cd.upper)]
+    if not free:
+        if (lo is not None and lo > 1e-9) or (hi is not None and hi < -1e-9):
+            raise ModelError(f"constraint {cd.name} is infeasible once fixed variables are "
+                             f"substituted (0 not in [{lo}, {hi}])")
+    elif len(free) == 1:
+        _tighten(cd, *free[0], lo, hi)
+    else:
+        return False
+    cd.deactivate()
+    return True
+
+
+def _tighten(cd, x, a: float, lo, hi) -> None:
+    """Intersect x's bounds with lo <= a x <= hi; fix x when they meet."""
+    lo, hi = [None if b is None else b / a for b in (lo, hi)]
+    if a < 0:
+        lo, hi = hi, lo
+    new_lb = lo if x.lb is None or (lo is not None and lo > x.lb) else x.lb
+    new_ub = hi if x.ub is None or (hi is not None and hi < x.ub) else x.ub
+    if new_lb is not None and new_ub is not None and new_lb > new_ub + 1e-9:
+        raise ModelError(f"constraint {cd.name} makes {x.name} infeasible "
+                         f"(bounds {new_lb} > {new_ub})")
+    if new_lb is not None and new_ub is not None and new_lb >= new_ub - 1e-15:
+        x.fix(new_lb)
+    else:
+        x.setlb(new_lb)
+        x.setub(new_ub)

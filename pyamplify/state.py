@@ -1,0 +1,41 @@
+"""State (paper Sec. II, Fig. 1 "State"): generalized coordinates and their derivatives.
+
+Reads: nq; GRID[0] (grid); robot[i, 'Q_LB'|'Q_UB'] (tree/spatial data, joint limits);
+       seeds q_seed, v_seed, a_seed, u_seed (Params, default 0).
+Provides:
+    Q               joint indices 1..nq (q order)
+    q[j, k]         generalized coordinates (rad or m), bounded by Q_LB/Q_UB
+    v[j, k]         generalized velocities q-dot (rad/s or m/s)
+    a[j, k]         generalized accelerations q-ddot (rad/s^2 or m/s^2)
+    u[j, k]         generalized inputs (N m or N)
+"""
+from __future__ import annotations
+
+import math
+
+from pyomo.environ import NonNegativeIntegers, Param, Reals, Set, Var
+
+
+def _q_bounds(m, j, k):
+    lo, hi = float(m.robot[j, "Q_LB"]), float(m.robot[j, "Q_UB"])
+    return (None if math.isinf(lo) else lo, None if math.isinf(hi) else hi)
+
+
+def _seeded_var(m, name: str, bounds=None) -> None:
+    seed = Param(m.Q, m.GRID0, default=0, within=Reals)
+    setattr(m, f"{name}_seed", seed)
+    setattr(m, name, Var(m.Q, m.GRID0, bounds=bounds,
+                         initialize=lambda m, j, k: getattr(m, f"{name}_seed")[j, k]))
+
+
+def declare_dimension(m) -> None:
+    """Declare nq and Q (needed by the robot table before the variables)."""
+    m.nq = Param(within=NonNegativeIntegers)
+    m.Q = Set(initialize=lambda m: range(1, int(m.nq) + 1), ordered=True)
+
+
+def declare(m) -> None:
+    """Declare the decision variables q, v, a, u on Q x GRID[0]."""
+    _seeded_var(m, "q", bounds=_q_bounds)
+    for name in ("v", "a", "u"):
+        _seeded_var(m, name)
