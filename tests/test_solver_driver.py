@@ -291,3 +291,15 @@ def test_sol_text_reads_back_with_both_pyomo_readers(tmp_path: Path) -> None:
     assert old.solver.termination_condition == pyo.TerminationCondition.optimal
     assert old.solution(0).constraint["c1"]["Dual"] == -1.25
     assert old.solution(0).variable["v2"]["Value"] == 3.5
+
+
+def test_inconsistent_bounds_are_infeasible(tmp_path: Path) -> None:
+    m = pyo.ConcreteModel()
+    m.x = pyo.Var(bounds=(2, 1), initialize=0)
+    m.y = pyo.Var(initialize=0)
+    m.obj = pyo.Objective(expr=(m.x - 1) ** 2 + m.y ** 2)
+    m.c = pyo.Constraint(expr=m.x + m.y >= 0)
+    nl = write_nl(m, tmp_path / "bad.nl")
+    out = run("ipopt", str(nl), "-AMPL", cwd=tmp_path)
+    assert out.returncode == 0 and "inconsistent" in out.stdout
+    assert read_sol(tmp_path / "bad.sol").solve_code == 200
