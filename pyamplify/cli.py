@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 
 from pyamplify.errors import AmplifyError
@@ -16,6 +17,17 @@ def _cmd_import_amplify(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_run(args: argparse.Namespace) -> int:
+    from pyamplify.api import solve
+
+    result = solve(args.demo, problem=args.problem, data=args.data, solver=args.solver,
+                   options=dict(kv.split("=", 1) for kv in args.option), tee=args.tee)
+    print(result.summary())
+    if args.json:
+        print(json.dumps(result.to_json()))
+    return 0 if result.status == "optimal" else 1
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="pyamplify", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
@@ -24,6 +36,17 @@ def _parser() -> argparse.ArgumentParser:
     imp.add_argument("-o", "--output", default="data", help="output folder (default: data)")
     imp.add_argument("--name", default=None, help="demo name for the outputs (one file only)")
     imp.set_defaults(func=_cmd_import_amplify)
+    run = sub.add_parser("run", help="solve a demo (problems/DEMO.py on data/DEMO.dat)")
+    run.add_argument("demo", nargs="?", help="demo name, e.g. acrobot")
+    run.add_argument("--problem", help="problem file (default problems/DEMO.py)")
+    run.add_argument("--data", help="data file (default data/DEMO.dat)")
+    run.add_argument("--solver", default="ipopt")
+    run.add_argument("-o", "--option", action="append", default=[], metavar="KEY=VALUE",
+                     help="solver option, repeatable (e.g. -o max_iter=50)")
+    run.add_argument("--tee", action="store_true", help="stream the solver log")
+    run.add_argument("--json", action="store_true",
+                     help="print one JSON record of the run on the last line")
+    run.set_defaults(func=_cmd_run)
     return p
 
 

@@ -1,0 +1,222 @@
+"""Python entry points: ``solve`` a problem file on a data file, evaluate ``dynamics``.
+
+Both build the same Pyomo model the CLI and ``pyomo solve`` build; nothing is computed
+outside the model's own Expressions.
+"""
+from __future__ import annotations
+
+import importlib.util
+import tempfile
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pyomo.environ import Constraint, Objective, value
+
+from pyamplify.datafile import DataSource, data_portal, instantiate, normalise
+from pyamplify.errors import AmplifyError, DataError
+
+ROOT = Path(__file__).resolve().parents[1]
+PROBLEMS, DATA = ROOT / "problems", ROOT / "data"
+JSON_KEYS = ("demo", "objective", "status", "iterations", "n_vars", "n_eq", "n_ineq",
+             "build_s", "solve_s", "total_s", "solver", "versions")
+
+
+@dataclass
+class SolveResult:
+    """Outcome of one solve. Times in seconds; trajectory arrays at integer grid points."""
+
+    demo: str
+    objective: float | None
+    status: str
+    iterations: int | None
+    n_vars: int | None
+    n_eq: int | None
+    n_ineq: int | None
+    build_s: float
+    write_s: float | None
+    solve_s: float
+    total_s: float
+    solver: str
+    versions: dict[str, str]
+    max_violation: float | None = None
+    trajectory: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
+    instance: Any = field(default=None, repr=False)
+
+    def to_json(self) -> dict:
+        """The stable JSON record of ``pyamplify run --json`` (JSON_KEYS first)."""
+        d = asdict(self)
+        for k in ("trajectory", "instance"):
+            d.pop(k)
+        return {k: d.pop(k) for k in JSON_KEYS} | d
+
+    def summary(self) -> str:
+        """Human-readable multi-line summary."""
+        obj = "n/a" if self.objective is None else f"{self.objective:.10g}"
+        return (f"{self.demo}: {self.status}, objective {obj}, {self.iterations} iterations\n"
+                f"  NLP: {self.n_vars} variables, {self.n_eq} equalities, "
+                f"{self.n_ineq} inequalities; max violation {self.max_violation:.2e}\n"
+                f"  time: build {self.build_s:.3f} s, NL write {self.write_s or 0:.3f} s, "
+                f"solve {self.solve_s:.3f} s, total {self.total_s:.3f} s\n"
+                f"  solver: {self.solver} ({self.versions.get(self.solver, '?')})")
+
+
+def load_problem(path: str | Path):
+    """The module-level ``model`` of a problem file."""
+    path = Path(path)
+    if not path.is_file():
+        raise DataError("no such problem file", file=str(path),
+                        fix=f"use one of {sorted(p.stem for p in PROBLEMS.glob('*.py'))}")
+    spec = importlib.util.spec_from_file_location(f"pyamplify_problem_{path.stem}", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    if not hasattr(mod, "model"):
+        raise DataError("the problem file defines no module-level `model`", file=str(path))
+    return mod.model
+
+
+def demo_files(demo: str) -> tuple[Path, Path]:
+    """(problem file, default data file) of a demo name such as 'acrobot'."""
+    from pyamplify.demos import DEMOS
+
+    problem, data = DEMOS.get(demo, (demo, demo))
+    return PROBLEMS / f"{problem}.py", DATA / f"{data}.dat"
+
+
+def _nl_sizes(workdir: Path) -> tuple[int, int, int]:
+    """(variables, equalities, inequalities) from the header of the NL file Pyomo wrote."""
+    nl = next(workdir.glob("*.nl"))
+    with nl.open() as f:
+        f.readline()
+        n_vars, n_cons, _, _, n_eq = (int(x) for x in f.readline().split()[:5])
+    return n_vars, n_eq, n_cons - n_eq
+
+
+def max_violation(inst) -> float:
+    """Largest bound violation of the active constraints at the loaded point."""
+    worst = 0.0
+    for cd in inst.component_data_objects(Constraint, active=True):
+        worst = max(worst, -min(cd.lslack(), cd.uslack(), 0.0))
+    return worst
+
+
+def trajectory(inst) -> dict[str, np.ndarray]:
+    """t, q, v, a, u at the integer grid points (columns), joints as rows."""
+    ks = [k for k in inst.GRID0 if float(k) == int(k)]
+    out = {"t": np.array([value(inst.t[k]) for k in ks])}
+    for name in ("q", "v", "a", "u"):
+        var = getattr(inst, name)
+        out[name] = np.array([[var[j, k].value for k in ks] for j in inst.Q], dtype=float)
+    return out
+
+
+def _versions(solver_version) -> dict[str, str]:
+    import casadi
+    import pyomo.version
+
+    from pyamplify import __version__
+
+    v = {"pyamplify": __version__, "pyomo": pyomo.version.version, "casadi": casadi.__version__}
+    if solver_version:
+        v["ipopt"] = ".".join(str(x) for x in solver_version)
+    return v
+
+
+def _solve_v2(inst, options: dict, tee: bool):
+    """Ipopt through pyomo.contrib.solver; the problem statement already presolved the NLP."""
+    from pyomo.contrib.solver.common.factory import SolverFactory
+
+    from pyamplify.solvers.path import ensure_solvers_on_path
+
+    ensure_solvers_on_path()
+    with tempfile.TemporaryDirectory(prefix="pyamplify-") as tmp:
+        res = SolverFactory("ipopt").solve(
+            inst, tee=tee, solver_options=options, working_dir=tmp, symbolic_solver_labels=False,
+            writer_config={"linear_presolve": False}, raise_exception_on_nonoptimal_result=False)
+        sizes = _nl_sizes(Path(tmp))
+    timer = res.timing_info.timer
+    status = res.termination_condition.name
+    return {"status": "optimal" if status == "convergenceCriteriaSatisfied" else status,
+            "iterations": res.extra_info.iteration_count,
+            "write_s": timer.timers["write_nl_file"].total_time,
+            "sizes": sizes, "versions": _versions(res.solver_version)}
+
+
+def solve(demo: str | None = None, *, problem: str | Path | None = None,
+          data: DataSource | None = None, solver: str = "ipopt", options: dict | None = None,
+          tee: bool = False) -> SolveResult:
+    """Build the problem on its data, solve it and return a SolveResult.
+
+    ``solve('acrobot')`` uses problems/acrobot.py and data/acrobot.dat; ``problem=`` and
+    ``data=`` (a .dat/.json path or a data dict) override either.
+    """
+    if demo is None and problem is None:
+        raise AmplifyError("give a demo name or a problem file")
+    t0 = time.perf_counter()
+    default_problem, default_data = demo_files(demo) if demo else (None, None)
+    model = load_problem(problem or default_problem)
+    inst = instantiate(model, data if data is not None else default_data)
+    build_s = time.perf_counter() - t0
+    if solver != "ipopt":
+        raise AmplifyError(f"solver {solver!r} is not available through pyamplify.solve yet")
+    out = _solve_v2(inst, dict(options or {}), tee)
+    total_s = time.perf_counter() - t0
+    obj = next(inst.component_data_objects(Objective, active=True))
+    n_vars, n_eq, n_ineq = out["sizes"]
+    objective = value(obj, exception=False)
+    return SolveResult(
+        demo=demo or Path(problem).stem, objective=objective, status=out["status"],
+        iterations=out["iterations"], n_vars=n_vars, n_eq=n_eq, n_ineq=n_ineq, build_s=build_s,
+        write_s=out["write_s"], solve_s=total_s - build_s - out["write_s"], total_s=total_s,
+        solver=solver, versions=out["versions"], max_violation=max_violation(inst),
+        trajectory=trajectory(inst), instance=inst)
+
+
+_SINGLE_POINT_GRID = {
+    "GRID_MAX": 0, "SUBPHASES": [1.1], "DAT_MODULES": ["DYNAMICS"], "DAT_GRID": {"DYNAMICS": [0]},
+    "subphases": {(1.1, "PHASE"): 1, (1.1, "BEG"): 0, (1.1, "END"): 0},
+}
+_ROBOT_FIELDS = ("nq", "robot", "spat_ag")
+
+
+def _robot_data(data) -> dict:
+    """nq, robot and spat_ag from a path, a data dict or an object with ``to_data()``."""
+    if hasattr(data, "to_data"):
+        data = data.to_data()
+    if isinstance(data, (str, Path)):
+        from pyamplify.core import amplify_model
+
+        portal = data_portal(amplify_model(), data)
+        return {name: portal.data(name) for name in _ROBOT_FIELDS if name in portal.keys()}
+    d = normalise(data)[None]
+    return {name: d[name] for name in _ROBOT_FIELDS if name in d}
+
+
+def dynamics(data, q, v) -> tuple[np.ndarray, np.ndarray]:
+    """M(q) and b(q, v) (SI units, joint order of the robot table) from the model Expressions.
+
+    ``data``: a data file (.dat/.json, or an original Amplify .dat), a data dict, or robot
+    data with ``to_data()``; only nq, robot and spat_ag are used.
+    """
+    from pyamplify.core import amplify_model
+
+    robot = _robot_data(data)
+    inst = instantiate(amplify_model("dynamics"), normalise(robot | _SINGLE_POINT_GRID))
+    q, v = np.asarray(q, float), np.asarray(v, float)
+    n = len(inst.Q)
+    if q.shape != (n,) or v.shape != (n,):
+        raise AmplifyError(f"q and v must have shape ({n},), got {q.shape} and {v.shape}")
+    for j in inst.Q:
+        inst.q[j, 0].value, inst.v[j, 0].value = q[j - 1], v[j - 1]
+    from pyamplify.crba import M_entry
+
+    M = np.zeros((n, n))
+    for i in inst.Q:
+        for j in inst.Q:
+            e = M_entry(inst, i, j, 0)
+            M[i - 1, j - 1] = value(e) if e is not None else 0.0
+    b = np.array([value(inst.b[j, 0]) if j in inst.B_IDX else 0.0 for j in inst.Q])
+    return M, b
+

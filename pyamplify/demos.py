@@ -1,0 +1,17 @@
+"""The demos: name -> (problem file stem in problems/, data file stem in data/)."""
+from __future__ import annotations
+
+DEMOS: dict[str, tuple[str, str]] = {
+    "acrobot": ("acrobot", "acrobot"),
+    "cart_pole_force": ("cart_pole_force", "cart_pole_force"),
+    "cart_pole_time": ("cart_pole_time", "cart_pole_time"),
+    "moving_block": ("moving_block", "moving_block"),
+}
+
+# Objectives published by Amplify (benchmark.csv, Ipopt 3.12.13, default options).
+PUBLISHED = {
+    "acrobot": 69.87764162063803,
+    "cart_pole_force": 229.2912807061394,
+    "cart_pole_time": 1.1459372561375376,
+    "moving_block": 12.0558576371725,
+}
