@@ -1,6 +1,6 @@
 """Acrobot swing-up (catalog B.1, OptimTraj demo): minimum effort, fixed horizon, TRAP.
 
-Data: data/acrobot.dat (imported from Amplify's acrobot.dat).
+Data: data/acrobot.dat (imported from Amplify's acrobot.dat). Shoulder unactuated.
 Objective UTOT: integral of |u|^2 dt by the integrator's quadrature (N^2 m^2 s).
 Run: pyomo solve problems/acrobot.py data/acrobot.dat --solver=ipopt
 """
@@ -8,33 +8,24 @@ from math import pi
 
 from pyomo.environ import Constraint, Objective, Param, Reals
 
-from pyamplify import amplify_model, problem, quadrature
+from pyamplify import amplify_model, control_effort, first_node, last_node, problem
 
 model = amplify_model("acrobot")
 model.duration = Param(within=Reals, default=2.0)   # horizon (s)
 model.u_max = Param(within=Reals, default=20.0)     # elbow torque limit (N m)
+model.q_final = Param(model.Q, initialize={1: pi, 2: 0.0})  # upright (rad)
 
-
-def _first(m):
-    return m.GRID0.first()
-
-
-def _last(m):
-    return m.GRID0.last()
-
-
-model.UTOT = Objective(rule=lambda m: quadrature(
-    m, lambda m, k: sum(m.u[j, k] ** 2 for j in m.Q)))
-model.X0 = Constraint(model.Q, rule=lambda m, j: m.q[j, _first(m)] == 0)
-model.V0 = Constraint(model.Q, rule=lambda m, j: m.v[j, _first(m)] == 0)
-model.QF = Constraint(model.Q, rule=lambda m, j: m.q[j, _last(m)] == (pi if j == 1 else 0))
-model.VF = Constraint(model.Q, rule=lambda m, j: m.v[j, _last(m)] == 0)
+model.UTOT = Objective(rule=control_effort)
+model.X0 = Constraint(model.Q, rule=lambda m, j: m.q[j, first_node(m)] == 0)
+model.V0 = Constraint(model.Q, rule=lambda m, j: m.v[j, first_node(m)] == 0)
+model.QF = Constraint(model.Q, rule=lambda m, j: m.q[j, last_node(m)] == m.q_final[j])
+model.VF = Constraint(model.Q, rule=lambda m, j: m.v[j, last_node(m)] == 0)
 model.Q1 = Constraint(model.GRID0, rule=lambda m, k: (-2 * pi, m.q[1, k], 2 * pi))
 model.Q2 = Constraint(model.GRID0, rule=lambda m, k: (-2 * pi, m.q[1, k] + m.q[2, k], 2 * pi))
 model.U_SHLDR = Constraint(model.GRID0, rule=lambda m, k: m.u[1, k] == 0)
 model.U_ELBW = Constraint(model.GRID0, rule=lambda m, k: (-m.u_max, m.u[2, k], m.u_max))
-model.T0 = Constraint(rule=lambda m: m.t[_first(m)] == 0)
-model.TF = Constraint(rule=lambda m: m.t[_last(m)] == m.duration)
+model.T0 = Constraint(rule=lambda m: m.t[first_node(m)] == 0)
+model.TF = Constraint(rule=lambda m: m.t[last_node(m)] == m.duration)
 
 problem(model, objective="UTOT",
         variables=["t", "q", "v", "a", "u", "h"],

@@ -8,7 +8,7 @@
 from __future__ import annotations
 
 from pyamplify.core import amplify_model
-from pyamplify.problem import problem
+from pyamplify.problem import control_effort, first_node, last_node, problem
 from pyamplify.runge_kutta import quadrature
 
 __version__ = "0.1.0"
@@ -22,4 +22,4 @@ def __getattr__(name: str):
     raise AttributeError(name)
 
 
-__all__ = ["amplify_model", "problem", "quadrature", "solve", "dynamics", "SolveResult"]
+__all__ = ["amplify_model", "problem", "quadrature", "control_effort", "first_node", "last_node", "solve", "dynamics", "SolveResult"]

@@ -94,3 +94,20 @@ def _tighten(cd, x, a: float, lo, hi) -> None:
     else:
         x.setlb(new_lb)
         x.setub(new_ub)
+
+
+def first_node(m):
+    """First grid point of GRID[0]."""
+    return m.GRID0.first()
+
+
+def last_node(m):
+    """Last grid point of GRID[0]."""
+    return m.GRID0.last()
+
+
+def control_effort(m):
+    """Integral of |u|^2 dt by the integrators' own quadrature (units of u^2 s)."""
+    from pyamplify.runge_kutta import quadrature
+
+    return quadrature(m, lambda m, k: sum(m.u[j, k] ** 2 for j in m.Q))
