@@ -5,6 +5,7 @@ import json
 import os
 import platform
 import re
+import shutil
 import statistics
 import subprocess
 import sys
@@ -14,6 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from pyamplify.api import demo_files
+from pyamplify.solvers.path import ensure_solvers_on_path
 
 RESULTS = Path(__file__).resolve().parent / "results"
 _IPOPT_SECONDS = re.compile(r"Total seconds in IPOPT\s*=\s*([0-9.eE+-]+)")
@@ -94,8 +96,9 @@ def run_demos(demos: list[str], repeats: int) -> list[DemoRuns]:
 
 
 def solver_startup(repeats: int) -> list[float]:
-    """Wall times of a fresh interpreter importing the ``ipopt`` driver (Python + casadi)."""
-    cmd = [sys.executable, "-c", "import pyamplify.solvers.driver"]
+    """Wall times of ``ipopt --version``, the query Pyomo runs before each solve."""
+    ensure_solvers_on_path()
+    cmd = [shutil.which("ipopt") or "ipopt", "--version"]
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()

@@ -8,7 +8,8 @@ import datetime
 from collections import Counter
 from dataclasses import dataclass
 
-from benchlib import RESULTS, DemoRuns, machine_lines, mean_sd, run_demos, solver_startup, write_atomic
+from benchlib import (RESULTS, DemoRuns, machine_lines, mean_sd, run_demos, solver_startup,
+                      write_atomic)
 from pyamplify.demos import PUBLISHED
 
 REPEATS = 10
@@ -37,7 +38,9 @@ PAPER = {
 WALL_TIME = (
     "Wall time here: *build* = problem file import + instantiation from the data file; "
     "*NL write* = Pyomo writing the .nl file; *solve* = the solver subprocess including its "
-    "start-up (a Python console script that imports casadi) and reading the .sol file back; "
+    "start-up and reading the .sol file back (Pyomo first runs `ipopt --version`, then "
+    "`ipopt stub -AMPL`; `ipopt` is a Python console script that imports casadi, so each is a "
+    "fresh interpreter); "
     "*total* = the whole `pyamplify.solve()` call (build + NL write + solve). The start of the "
     "`pyamplify run` process itself (interpreter, Pyomo import) is excluded from *total* and "
     "shown separately. The paper's time is AMPL elapsed + solver elapsed time.")
@@ -124,8 +127,8 @@ def report(demos: list[DemoRuns], startup: list[float]) -> str:
     lines += machine_lines(versions)
     lines += ["", f"Each demo ran {repeats} times, each in a fresh `python -m pyamplify.cli run "
               "DEMO --json --tee` process; times are mean ± sd over the runs.", "", WALL_TIME, "",
-              f"Solver start-up alone (fresh interpreter importing the `ipopt` driver, i.e. "
-              f"Python + casadi): {mean_sd(startup)} s.", ""]
+              f"Solver start-up alone (`ipopt --version`, one fresh Python + casadi process): "
+              f"{mean_sd(startup)} s.", ""]
     for demo in demos:
         lines += demo_section(demo)
     return "\n".join(lines)
