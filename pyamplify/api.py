@@ -17,6 +17,7 @@ from pyomo.environ import Constraint, Objective, value
 
 from pyamplify.datafile import DataSource, data_portal, instantiate, normalise
 from pyamplify.errors import AmplifyError, DataError
+from pyamplify.evaluate import evaluate
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEMS, DATA = ROOT / "problems", ROOT / "data"
@@ -96,9 +97,11 @@ def _nl_sizes(workdir: Path) -> tuple[int, int, int]:
 
 def max_violation(inst) -> float:
     """Largest bound violation of the active constraints at the loaded point."""
-    worst = 0.0
+    worst, cache = 0.0, {}
     for cd in inst.component_data_objects(Constraint, active=True):
-        worst = max(worst, -min(cd.lslack(), cd.uslack(), 0.0))
+        body = evaluate(cd.body, cache)
+        lo, hi = value(cd.lower), value(cd.upper)
+        worst = max(worst, 0.0 if lo is None else lo - body, 0.0 if hi is None else body - hi)
     return worst
 
 
@@ -212,11 +215,11 @@ def dynamics(data, q, v) -> tuple[np.ndarray, np.ndarray]:
         inst.q[j, 0].value, inst.v[j, 0].value = q[j - 1], v[j - 1]
     from pyamplify.crba import M_entry
 
-    M = np.zeros((n, n))
+    M, cache = np.zeros((n, n)), {}
     for i in inst.Q:
         for j in inst.Q:
             e = M_entry(inst, i, j, 0)
-            M[i - 1, j - 1] = value(e) if e is not None else 0.0
-    b = np.array([value(inst.b[j, 0]) if j in inst.B_IDX else 0.0 for j in inst.Q])
+            M[i - 1, j - 1] = evaluate(e, cache) if e is not None else 0.0
+    b = np.array([evaluate(inst.b[j, 0], cache) if j in inst.B_IDX else 0.0 for j in inst.Q])
     return M, b
 
