@@ -12,7 +12,7 @@ from pyomo.environ import AbstractModel, Any, Param, Set
 from pyamplify.amplify_dat import AmplData, import_amplify, parse_amplify_dat
 from pyamplify.errors import DataError
 
-REFERENCE = Path("/work/shared/reference/amplify-data")
+from paths import REFERENCE  # noqa: E402
 SOURCES = sorted(REFERENCE.glob("*.dat"))
 
 

@@ -22,7 +22,7 @@ from pyamplify.datafile import instantiate
 from pyamplify.errors import DataError
 
 ROOT = Path(__file__).resolve().parents[1]
-AMPLIFY_DATA = Path("/work/shared/reference/amplify-data")
+from paths import REFERENCE as AMPLIFY_DATA  # noqa: E402
 DEMOS = {"acrobot": "acrobot.dat", "cart_pole_force": "cart-pendulum-utot.dat",
          "cart_pole_time": "cart-pendulum-time.dat", "moving_block": "moving-block.dat"}
 

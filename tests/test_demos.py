@@ -14,7 +14,7 @@ from pyamplify.datafile import instantiate
 from pyamplify.demos import PUBLISHED
 
 ROOT = Path(__file__).resolve().parents[1]
-REFERENCE = ROOT.parent / "shared" / "reference" / "amplify-data"
+from paths import REFERENCE  # noqa: E402
 # Amplify's post-presolve NLP sizes (benchmark.csv): variables, equalities, inequalities
 PAPER_SIZES = {"acrobot": (132, 116, 18), "cart_pole_force": (202, 176, 0),
                "cart_pole_time": (80, 74, 0), "moving_block": (116, 88, 0)}
