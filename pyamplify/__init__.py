@@ -4,22 +4,31 @@
     pyamplify.problem(model, ...)          # the AMPL `problem` statement
     result = pyamplify.solve("acrobot")    # problems/acrobot.py + data/acrobot.dat
     M, b = pyamplify.dynamics(data, q, v)  # mass matrix and bias from the model's Expressions
+
+Names are imported on first use, so the solver programs (pyamplify.solvers) start without
+loading Pyomo.
 """
 from __future__ import annotations
 
-from pyamplify.core import amplify_model
-from pyamplify.problem import control_effort, first_node, last_node, problem
-from pyamplify.runge_kutta import quadrature
+from importlib import import_module
 
 __version__ = "0.1.0"
 
+_EXPORTS = {
+    "amplify_model": "pyamplify.core",
+    "problem": "pyamplify.statement",
+    "control_effort": "pyamplify.statement",
+    "first_node": "pyamplify.statement",
+    "last_node": "pyamplify.statement",
+    "quadrature": "pyamplify.runge_kutta",
+    "solve": "pyamplify.api",
+    "dynamics": "pyamplify.api",
+    "SolveResult": "pyamplify.api",
+}
+__all__ = sorted(_EXPORTS)
+
 
 def __getattr__(name: str):
-    if name in ("solve", "dynamics", "SolveResult"):
-        from pyamplify import api
-
-        return getattr(api, name)
-    raise AttributeError(name)
-
-
-__all__ = ["amplify_model", "problem", "quadrature", "control_effort", "first_node", "last_node", "solve", "dynamics", "SolveResult"]
+    if name in _EXPORTS:
+        return getattr(import_module(_EXPORTS[name]), name)
+    raise AttributeError(f"module 'pyamplify' has no attribute {name!r}")

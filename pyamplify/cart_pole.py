@@ -12,7 +12,7 @@ from math import pi
 
 from pyomo.environ import Constraint, Param, Reals
 
-from pyamplify.problem import first_node, last_node
+from pyamplify.statement import first_node, last_node
 
 SWING_UP = ["X0", "V0", "CART_FINAL", "PENDULUM_FINAL", "VEL_FINAL", "CART", "PENDULUM",
             "U_CART", "U_PENDULUM", "T0"]

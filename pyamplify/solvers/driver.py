@@ -22,7 +22,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterator
 
-import casadi
+import importlib.metadata
+import importlib.util
 
 from pyamplify.solvers.amplsol import SolFile, write_sol
 from pyamplify.solvers.options import OptionError, SolverOptions, gather_options
@@ -133,7 +134,7 @@ class NlReadError(Exception):
 class NlProblem:
     """An imported problem: CasADi builder plus what the builder does not record."""
 
-    builder: casadi.NlpBuilder
+    builder: object  # casadi.NlpBuilder
     maximize: bool
     n_var: int
     n_con: int
@@ -210,6 +211,8 @@ def read_nl(path: Path) -> NlProblem:
     if not raw.startswith("g") or raw.count("\n") < 10:
         raise NlReadError(f"{path} is not a text-format .nl file (binary .nl is not supported)")
     text, skipped = clean_nl_text(raw)
+    import casadi  # imported here: `ipopt -v` must not pay for it
+
     builder = casadi.NlpBuilder()
     with tempfile.TemporaryDirectory() as tmp:
         clean = Path(tmp) / "clean.nl"
@@ -227,7 +230,7 @@ def read_nl(path: Path) -> NlProblem:
 
 def _casadi_libraries(pattern: str) -> list[Path]:
     """Solver libraries in the casadi package directory matching ``pattern`` (no plugins)."""
-    folder = Path(casadi.__file__).parent
+    folder = Path(importlib.util.find_spec("casadi").submodule_search_locations[0])
     return [p for p in sorted(folder.glob(pattern)) if "casadi" not in p.name and p.is_file()]
 
 
@@ -255,9 +258,9 @@ def version_line(spec: SolverSpec) -> str:
     """The one-line answer to ``-v``/``--version`` (``<name> <version> ...``)."""
     ipopt = ipopt_version()
     if spec is IPOPT:
-        return (f"Ipopt {ipopt} (CasADi {casadi.__version__} bundle, linear solver MUMPS), "
+        return (f"Ipopt {ipopt} (CasADi {importlib.metadata.version('casadi')} bundle, linear solver MUMPS), "
                 "AMPL driver pyamplify")
-    return (f"bonmin (CasADi {casadi.__version__} bundle, libbonmin {bonmin_library_version()}, "
+    return (f"bonmin (CasADi {importlib.metadata.version('casadi')} bundle, libbonmin {bonmin_library_version()}, "
             f"Ipopt {ipopt}), AMPL driver pyamplify")
 
 
@@ -314,6 +317,8 @@ def _casadi_options(spec: SolverSpec, problem: NlProblem, plugin_opts: dict) -> 
 def _run_casadi(spec: SolverSpec, problem: NlProblem, plugin_opts: dict) -> tuple[dict, dict]:
     """Build and call the CasADi solver; return (result, stats). CasADi errors propagate."""
     b = problem.builder
+    import casadi
+
     nlp = {"x": casadi.vertcat(*b.x), "f": b.f, "g": casadi.vertcat(*b.g)}
     solver = casadi.nlpsol("solver", spec.plugin, nlp, _casadi_options(spec, problem, plugin_opts))
     result = solver(x0=b.x_init, lbx=b.x_lb, ubx=b.x_ub, lbg=b.g_lb, ubg=b.g_ub,
@@ -323,6 +328,8 @@ def _run_casadi(spec: SolverSpec, problem: NlProblem, plugin_opts: dict) -> tupl
 
 def _option_rejected(spec: SolverSpec, name: str, value: object) -> bool:
     """True if the solver rejects ``name=value`` on its own (tiny probe, output silenced)."""
+    import casadi
+
     x = casadi.MX.sym("x")
     opts = {"print_time": False, spec.plugin: {name: value}}
     if spec.discrete:
