@@ -8,7 +8,8 @@ from math import pi
 
 from pyomo.environ import Constraint, Objective, Param, Reals
 
-from pyamplify import amplify_model, control_effort, first_node, last_node, problem
+from pyamplify import (REST_TO_REST, amplify_model, control_effort, declare_rest_to_rest,
+                       last_node, problem)
 
 model = amplify_model("acrobot")
 model.duration = Param(within=Reals, default=2.0)   # horizon (s)
@@ -16,19 +17,15 @@ model.u_max = Param(within=Reals, default=20.0)     # elbow torque limit (N m)
 model.q_final = Param(model.Q, initialize={1: pi, 2: 0.0})  # upright (rad)
 
 model.UTOT = Objective(rule=control_effort)
-model.X0 = Constraint(model.Q, rule=lambda m, j: m.q[j, first_node(m)] == 0)
-model.V0 = Constraint(model.Q, rule=lambda m, j: m.v[j, first_node(m)] == 0)
-model.QF = Constraint(model.Q, rule=lambda m, j: m.q[j, last_node(m)] == m.q_final[j])
-model.VF = Constraint(model.Q, rule=lambda m, j: m.v[j, last_node(m)] == 0)
+declare_rest_to_rest(model, lambda m, j: m.q_final[j])
 model.Q1 = Constraint(model.GRID0, rule=lambda m, k: (-2 * pi, m.q[1, k], 2 * pi))
 model.Q2 = Constraint(model.GRID0, rule=lambda m, k: (-2 * pi, m.q[1, k] + m.q[2, k], 2 * pi))
 model.U_SHLDR = Constraint(model.GRID0, rule=lambda m, k: m.u[1, k] == 0)
 model.U_ELBW = Constraint(model.GRID0, rule=lambda m, k: (-m.u_max, m.u[2, k], m.u_max))
-model.T0 = Constraint(rule=lambda m: m.t[first_node(m)] == 0)
 model.TF = Constraint(rule=lambda m: m.t[last_node(m)] == m.duration)
 
 problem(model, objective="UTOT",
         variables=["t", "q", "v", "a", "u", "h"],
         constraints=["EOM", "ODE_DEFSTEP", "ODE_DEFQ", "ODE_COLQ", "ODE_DEFV", "ODE_COLV",
                      "ODE_DEFTIME", "ODE_COLTIME",
-                     "X0", "V0", "QF", "VF", "Q1", "Q2", "U_SHLDR", "U_ELBW", "T0", "TF"])
+                     *REST_TO_REST, "Q1", "Q2", "U_SHLDR", "U_ELBW", "TF"])

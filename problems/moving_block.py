@@ -6,7 +6,8 @@ Run: pyomo solve problems/moving_block.py data/moving_block.dat --solver=ipopt
 """
 from pyomo.environ import Constraint, Objective, Param, Reals
 
-from pyamplify import amplify_model, control_effort, first_node, last_node, problem
+from pyamplify import (REST_TO_REST, amplify_model, control_effort, declare_rest_to_rest,
+                       last_node, problem)
 
 model = amplify_model("moving_block")
 model.distance = Param(within=Reals, default=1.0)   # travel (m)
@@ -14,16 +15,12 @@ model.duration = Param(within=Reals, default=1.0)   # horizon (s)
 model.u_max = Param(within=Reals, default=50.0)     # force limit (N)
 
 model.UTOT = Objective(rule=control_effort)
-model.Q0 = Constraint(rule=lambda m: m.q[1, first_node(m)] == 0)
-model.QF = Constraint(rule=lambda m: m.q[1, last_node(m)] == m.distance)
+declare_rest_to_rest(model, lambda m, j: m.distance)
 model.QT = Constraint(model.GRID0, rule=lambda m, k: (0, m.q[1, k], m.distance))
-model.V0 = Constraint(rule=lambda m: m.v[1, first_node(m)] == 0)
-model.VF = Constraint(rule=lambda m: m.v[1, last_node(m)] == 0)
 model.U = Constraint(model.GRID0, rule=lambda m, k: (-m.u_max, m.u[1, k], m.u_max))
-model.T0 = Constraint(rule=lambda m: m.t[first_node(m)] == 0)
 model.TF = Constraint(rule=lambda m: m.t[last_node(m)] == m.duration)
 
 problem(model, objective="UTOT",
         variables=["t", "q", "v", "a", "u", "h"],
         constraints=["EOM", "ODE_DEFSTEP", "ODE_DEFQ", "ODE_COLQ", "ODE_DEFV", "ODE_COLV",
-                     "ODE_DEFTIME", "ODE_COLTIME", "Q0", "QF", "QT", "V0", "VF", "U", "T0", "TF"])
+                     "ODE_DEFTIME", "ODE_COLTIME", *REST_TO_REST, "QT", "U", "TF"])

@@ -20,6 +20,8 @@ _EXPORTS = {
     "control_effort": "pyamplify.statement",
     "first_node": "pyamplify.statement",
     "last_node": "pyamplify.statement",
+    "declare_rest_to_rest": "pyamplify.statement",
+    "REST_TO_REST": "pyamplify.statement",
     "quadrature": "pyamplify.runge_kutta",
     "solve": "pyamplify.api",
     "dynamics": "pyamplify.api",

@@ -111,3 +111,19 @@ def control_effort(m):
     from pyamplify.runge_kutta import quadrature
 
     return quadrature(m, lambda m, k: sum(m.u[j, k] ** 2 for j in m.Q))
+
+
+REST_TO_REST = ["X0", "V0", "QF", "VF", "T0"]
+
+
+def declare_rest_to_rest(m, q_final) -> None:
+    """Boundary conditions of a rest-to-rest motion from q = 0 at t = 0.
+
+    Declares X0, V0 (q = v = 0 at the first node), QF (q_j = q_final(m, j) at the last node),
+    VF (v = 0 at the last node) and T0 (t = 0 at the first node).
+    """
+    m.X0 = Constraint(m.Q, rule=lambda m, j: m.q[j, first_node(m)] == 0)
+    m.V0 = Constraint(m.Q, rule=lambda m, j: m.v[j, first_node(m)] == 0)
+    m.QF = Constraint(m.Q, rule=lambda m, j: m.q[j, last_node(m)] == q_final(m, j))
+    m.VF = Constraint(m.Q, rule=lambda m, j: m.v[j, last_node(m)] == 0)
+    m.T0 = Constraint(rule=lambda m: m.t[first_node(m)] == 0)
