@@ -91,9 +91,9 @@ def _module_points(m) -> set:
             points.update(m.ODE_GRID)
         elif mod == "PIM":
             points.update(x for pair in m.PIM for x in pair)
-        elif mod == "BEZ" and hasattr(m, "BEZ_GRID"):
-            points.update(m.BEZ_GRID)
-        elif mod not in ("ODE", "PIM", "BEZ"):
+        elif mod == "BEZ":
+            points.update(getattr(m, "BEZ_GRID", ()))
+        else:
             raise DataError(f"unknown model module {mod!r}", field="MOD_MODULES",
                             fix="use ODE, PIM or BEZ (grid points of data modules go in DAT_GRID)")
     for d in m.DAT_MODULES:

@@ -17,8 +17,8 @@ from pyamplify import _terms as T
 from pyamplify.spatial import CRF, CRM, SPAT, I_of, bilinear, s_of
 
 
-def _views(m, i, k=None):
-    """Views of link i's inputs at grid point k (pattern views when k is None)."""
+def _views(m, k=None):
+    """Accessor of the views of m's spatial quantities at grid point k (patterns if k is None)."""
     def comp(name, nz_name, j):
         nz = getattr(m, nz_name)[j]
         return T.view(nz, None if k is None else
@@ -43,7 +43,7 @@ def _parent_a(m, i, comp):
 
 def v_terms(m, i, r, k=None) -> list:
     """Row r of v_i = X_up v_P(i) + s_i q-dot_i."""
-    comp = _views(m, i, k)
+    comp = _views(m, k)
     X, s = comp("X_up", "X_UP_NZ", i), s_of(m, i)
     vp = comp("spat_v", "V_NZ", m.P[i]) if m.P[i] else {}
     terms = [(1.0, X[r, c], vp[c]) for c in SPAT if (r, c) in X and c in vp]
@@ -52,7 +52,7 @@ def v_terms(m, i, r, k=None) -> list:
 
 def a_terms(m, i, r, k=None) -> list:
     """Row r of a_i = X_up a_P(i) + v_i x s_i q-dot_i (bias acceleration)."""
-    comp = _views(m, i, k)
+    comp = _views(m, k)
     X, ap, vi = comp("X_up", "X_UP_NZ", i), _parent_a(m, i, comp), comp("spat_v", "V_NZ", i)
     terms = [(ap[c], X[r, c]) if isinstance(ap[c], float) else (1.0, X[r, c], ap[c])
              for c in SPAT if (r, c) in X and c in ap]
@@ -61,13 +61,13 @@ def a_terms(m, i, r, k=None) -> list:
 
 def h_terms(m, i, r, k=None) -> list:
     """Row r of the momentum h_i = I_i v_i."""
-    vi, I = _views(m, i, k)("spat_v", "V_NZ", i), I_of(m, i)
+    vi, I = _views(m, k)("spat_v", "V_NZ", i), I_of(m, i)
     return [(I[r, c], vi[c]) for c in SPAT if (r, c) in I and c in vi]
 
 
 def f_terms(m, i, r, k=None) -> list:
     """Row r of f_i = I_i a_i + v_i x* h_i + sum_c X_up_c^T f_c."""
-    comp = _views(m, i, k)
+    comp = _views(m, k)
     I, ai = I_of(m, i), comp("spat_a", "A_NZ", i)
     terms = [(I[r, c], ai[c]) for c in SPAT if (r, c) in I and c in ai]
     terms += bilinear(CRF, r, comp("spat_v", "V_NZ", i), comp("spat_h", "H_NZ", i))
@@ -79,7 +79,7 @@ def f_terms(m, i, r, k=None) -> list:
 
 def b_terms(m, j, k=None) -> list:
     """b_j = s_j^T f_j."""
-    f = _views(m, j, k)("spat_f", "F_NZ", j)
+    f = _views(m, k)("spat_f", "F_NZ", j)
     return [(sv, f[r]) for r, sv in s_of(m, j).items() if r in f]
 
 

@@ -27,6 +27,7 @@ import numpy as np
 from pyomo.environ import Expression, Param, Reals, Set, cos, sin
 
 from pyamplify.errors import DataError
+from pyamplify.tree import ROBOT_COLS
 
 ZERO_TOL = 1e-14  # coefficients below this (relative to 1) are structural zeros
 SPAT = tuple(range(1, 7))
@@ -72,8 +73,6 @@ def _row(m, i) -> tuple[float, ...]:
 
 
 def _col(row: tuple[float, ...], names: str) -> np.ndarray:
-    from pyamplify.tree import ROBOT_COLS
-
     return np.array([row[ROBOT_COLS.index(n)] for n in names.split()])
 
 
