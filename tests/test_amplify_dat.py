@@ -12,7 +12,9 @@ from pyomo.environ import AbstractModel, Any, Param, Set
 from pyamplify.amplify_dat import AmplData, import_amplify, parse_amplify_dat
 from pyamplify.errors import DataError
 
-from paths import REFERENCE  # noqa: E402
+from paths import REFERENCE, require_reference  # noqa: E402
+
+require_reference(module_level=True)
 SOURCES = sorted(REFERENCE.glob("*.dat"))
 
 

@@ -22,7 +22,7 @@ from pyamplify.datafile import instantiate
 from pyamplify.errors import DataError
 
 ROOT = Path(__file__).resolve().parents[1]
-from paths import REFERENCE as AMPLIFY_DATA  # noqa: E402
+from paths import require_reference  # noqa: E402
 DEMOS = {"acrobot": "acrobot.dat", "cart_pole_force": "cart-pendulum-utot.dat",
          "cart_pole_time": "cart-pendulum-time.dat", "moving_block": "moving-block.dat"}
 
@@ -100,7 +100,7 @@ def test_acrobot_dat_and_json_build_identical_instances():
 def test_original_amplify_data_builds_the_same_instance(demo):
     model = problem_model(demo)
     ours = ROOT / "data" / f"{demo}.dat"
-    original = AMPLIFY_DATA / DEMOS[demo]
+    original = require_reference() / DEMOS[demo]
     if not original.is_file():
         pytest.skip(f"{original} is not available")
     s_ours = snapshot(instantiate(model, ours))
@@ -206,7 +206,7 @@ def double_pendulum(q, v):
 
 @pytest.mark.parametrize("source", ["data/acrobot.dat", "data/acrobot.json", "amplify"])
 def test_dynamics_acrobot_at_rest(source):
-    path = AMPLIFY_DATA / "acrobot.dat" if source == "amplify" else ROOT / source
+    path = require_reference() / "acrobot.dat" if source == "amplify" else ROOT / source
     M, b = pyamplify.dynamics(path, [0.0, 0.0], [0.0, 0.0])
     assert M.shape == (2, 2) and b.shape == (2,)
     assert np.abs(b).max() < 1e-15

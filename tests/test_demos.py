@@ -14,7 +14,7 @@ from pyamplify.datafile import instantiate
 from pyamplify.demos import PUBLISHED
 
 ROOT = Path(__file__).resolve().parents[1]
-from paths import REFERENCE  # noqa: E402
+from paths import require_reference  # noqa: E402
 # Amplify's post-presolve NLP sizes (benchmark.csv): variables, equalities, inequalities
 PAPER_SIZES = {"acrobot": (132, 116, 18), "cart_pole_force": (202, 176, 0),
                "cart_pole_time": (80, 74, 0), "moving_block": (116, 88, 0)}
@@ -45,9 +45,7 @@ def test_legacy_solver_factory_route():
 
 
 def test_original_amplify_file_is_accepted():
-    src = REFERENCE / "moving-block.dat"
-    if not src.exists():
-        pytest.skip(f"reference data not found at {src}")
+    src = require_reference() / "moving-block.dat"
     r = pyamplify.solve("moving_block", data=src)
     assert r.objective == pytest.approx(PUBLISHED["moving_block"], rel=1e-5)
 
