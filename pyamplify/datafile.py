@@ -51,17 +51,19 @@ def data_portal(model: AbstractModel, source: str | Path) -> DataPortal:
     if not path.is_file():
         raise DataError("no such data file", file=str(path),
                         fix="give the path of a .dat or .json data file")
-    if path.suffix == ".dat" and is_amplify_dat(path):
-        path = _amplify_json(path)
     if path.suffix not in (".dat", ".json"):
         raise DataError(f"unknown data format {path.suffix!r}", file=str(source),
                         fix="use a Pyomo .dat or .json file")
+    converted = _amplify_json(path) if path.suffix == ".dat" and is_amplify_dat(path) else None
     try:
-        return DataPortal(model=model, filename=str(path))
+        return DataPortal(model=model, filename=str(converted or path))
     except AmplifyError:
         raise
     except Exception as err:  # Pyomo parse errors carry no file name
         raise DataError(f"cannot read data: {err}", file=str(source)) from None
+    finally:
+        if converted is not None:
+            converted.unlink()
 
 
 def instantiate(model: AbstractModel, source: DataSource):
