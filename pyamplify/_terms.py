@@ -19,6 +19,20 @@ def view(keys: Iterable, get: Callable | None = None) -> dict:
     return {key: (PATTERN if get is None else get(key)) for key in keys}
 
 
+def _tup(key) -> tuple:
+    return key if isinstance(key, tuple) else (key,)
+
+
+def component_view(m, name: str, nz_name: str, owner, k=None, symmetric: bool = False) -> dict:
+    """View of the entries of ``m.<name>[owner, key, k]`` over the pattern ``m.<nz_name>[owner]``.
+
+    ``owner`` is a link or a tuple of links; k None gives the pattern view. With
+    ``symmetric`` the pattern is an upper triangle and both (r, c) and (c, r) are keyed.
+    """
+    get = None if k is None else (lambda key: getattr(m, name)[_tup(owner) + _tup(key) + (k,)])
+    return (symmetric_view if symmetric else view)(getattr(m, nz_name)[owner], get)
+
+
 def symmetric_view(keys: Iterable, get: Callable | None = None) -> dict:
     """View of a symmetric matrix stored as its upper triangle (r <= c)."""
     out = {}

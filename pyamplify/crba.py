@@ -20,12 +20,15 @@ _UPPER = [(r, c) for r in SPAT for c in SPAT if r <= c]
 
 
 def _ic(m, i, k):
-    return T.symmetric_view(m.IC_NZ[i], None if k is None else
-                            (lambda rc: m.IC[(i,) + rc + (k,)]))
+    return T.component_view(m, "IC", "IC_NZ", i, k, symmetric=True)
 
 
 def _x(m, i, k):
-    return T.view(m.X_UP_NZ[i], None if k is None else (lambda rc: m.X_up[(i,) + rc + (k,)]))
+    return T.component_view(m, "X_up", "X_UP_NZ", i, k)
+
+
+def _f(m, i, j, k):
+    return T.component_view(m, "CRB_f", "CRBF_NZ", (i, j), k)
 
 
 def ic_terms(m, i, rc, k=None) -> list:
@@ -47,13 +50,13 @@ def crbf_terms(m, i, j, r, k=None) -> list:
         return [(sv, IC[r, c]) for c, sv in s_of(m, i).items() if (r, c) in IC]
     c = m.A[i].prev(j)
     X = _x(m, c, k)
-    f = T.view(m.CRBF_NZ[i, c], None if k is None else (lambda r2: m.CRB_f[i, c, r2, k]))
+    f = _f(m, i, c, k)
     return [(1.0, X[r2, r], f[r2]) for r2 in SPAT if (r2, r) in X and r2 in f]
 
 
 def m_terms(m, i, j, k=None) -> list:
     """M_ij = s_j^T ^j f_i for j in A_i."""
-    f = T.view(m.CRBF_NZ[i, j], None if k is None else (lambda r: m.CRB_f[i, j, r, k]))
+    f = _f(m, i, j, k)
     return [(sv, f[r]) for r, sv in s_of(m, j).items() if r in f]
 
 

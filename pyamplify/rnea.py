@@ -19,15 +19,7 @@ from pyamplify.spatial import CRF, CRM, SPAT, I_of, bilinear, s_of
 
 def _views(m, k=None):
     """Accessor of the views of m's spatial quantities at grid point k (patterns if k is None)."""
-    def comp(name, nz_name, j):
-        nz = getattr(m, nz_name)[j]
-        return T.view(nz, None if k is None else
-                      (lambda key: getattr(m, name)[(j,) + _tup(key) + (k,)]))
-    return comp
-
-
-def _tup(key):
-    return key if isinstance(key, tuple) else (key,)
+    return lambda name, nz_name, j: T.component_view(m, name, nz_name, j, k)
 
 
 def _qd(m, i, k):

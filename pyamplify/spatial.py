@@ -31,7 +31,6 @@ from pyamplify.tree import ROBOT_COLS
 
 ZERO_TOL = 1e-14  # coefficients below this (relative to 1) are structural zeros
 SPAT = tuple(range(1, 7))
-BASIS = ("1", "cos", "sin", "q")
 
 
 def skew(w: np.ndarray) -> np.ndarray:
