@@ -101,7 +101,8 @@ def _module_points(m) -> set:
     return points
 
 
-def _in_subphase(m, k) -> object | None:
+def subphase_of(m, k) -> object | None:
+    """The subphase whose [BEG, END] holds grid label k, or None."""
     for j in m.SUBPHASES:
         beg, end = _interval(m, j)
         if beg <= k <= end:
@@ -111,11 +112,11 @@ def _in_subphase(m, k) -> object | None:
 
 def _grid0(m):
     pts = {label(k) for k in _module_points(m)}
-    return sorted(k for k in pts if 0 <= k <= float(m.GRID_MAX) and _in_subphase(m, k) is not None)
+    return sorted(k for k in pts if 0 <= k <= float(m.GRID_MAX) and subphase_of(m, k) is not None)
 
 
 def _grid(m, i):
-    return [k for k in m.GRID0 if i == 0 or math.floor(_in_subphase(m, k)) == i]
+    return [k for k in m.GRID0 if i == 0 or math.floor(subphase_of(m, k)) == i]
 
 
 def declare(m) -> None:
@@ -130,6 +131,6 @@ def declare(m) -> None:
         k for k in m.GRID0 if _interval(m, j)[0] <= k <= _interval(m, j)[1]])
     m.PHASE_GRID = Set(dimen=2, ordered=True, initialize=lambda m: [
         (i, k) for i in m.PHASES for k in m.GRID[i]])
-    m.PHASE_OF = Param(m.GRID0, initialize=lambda m, k: int(math.floor(_in_subphase(m, k))))
+    m.PHASE_OF = Param(m.GRID0, initialize=lambda m, k: int(math.floor(subphase_of(m, k))))
     m.t_seed = Param(m.GRID0, default=0, within=Reals)
     m.t = Var(m.GRID0, initialize=lambda m, k: m.t_seed[k])

@@ -24,7 +24,7 @@ from pyomo.environ import (Any, Constraint, NonNegativeIntegers, NonNegativeReal
                            Reals, Set, Var)
 
 from pyamplify.errors import DataError
-from pyamplify.grid import label
+from pyamplify.grid import label, subphase_of
 
 LINEAR_CONSTRAINTS = ("ODE_DEFTIME", "ODE_COLTIME", "ODE_DEFSTEP")  # rows the presolve may read
 
@@ -112,16 +112,16 @@ def _colloc(x, dx):
     return rule
 
 
-def _subphase_of(m, i):
-    for sp in m.SUBPHASES:
-        if i in m.GRID_SUB[sp] and i + 1 in m.GRID_SUB[sp]:
-            return sp
+def _step_subphase(m, i):
+    sp = subphase_of(m, i)
+    if sp is not None and sp == subphase_of(m, i + 1):
+        return sp
     raise DataError(f"step {i}..{i + 1} crosses a subphase boundary", field="ODE_SUBGRID",
                     fix="end integrator sub-grids at subphase boundaries")
 
 
 def _defstep(m, s, i):
-    sp = _subphase_of(m, i)
+    sp = _step_subphase(m, i)
     beg, end = m.subphases[sp, "BEG"], m.subphases[sp, "END"]
     return m.h[s, i] == (m.t[end] - m.t[beg]) / (end - beg)
 
