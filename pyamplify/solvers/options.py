@@ -47,10 +47,14 @@ class SolverOptions:
 
 
 def typed_value(text: str) -> OptionValue:
-    """Convert an option value to int, float or str (surrounding quotes removed)."""
+    """Convert an option value to int, float or str, after removing surrounding quotes.
+
+    Quoted numbers are still numbers (Pyomo's contrib interface quotes every string value,
+    and Ipopt itself converts by the option's type).
+    """
     text = text.strip()
     if len(text) >= 2 and text[0] == text[-1] and text[0] in "\"'":
-        return text[1:-1]
+        text = text[1:-1]
     for convert in (int, float):
         try:
             return convert(text)
