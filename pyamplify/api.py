@@ -137,14 +137,27 @@ def _solve_v2(inst, options: dict, tee: bool):
     with tempfile.TemporaryDirectory(prefix="pyamplify-") as tmp:
         res = SolverFactory("ipopt").solve(
             inst, tee=tee, solver_options=options, working_dir=tmp, symbolic_solver_labels=False,
-            writer_config={"linear_presolve": False}, raise_exception_on_nonoptimal_result=False)
+            writer_config={"linear_presolve": False}, raise_exception_on_nonoptimal_result=False,
+            load_solutions=False)
         sizes = _nl_sizes(Path(tmp))
+    _load_last_point(res)
     timer = res.timing_info.timer
     status = res.termination_condition.name
     return {"status": "optimal" if status == "convergenceCriteriaSatisfied" else status,
             "iterations": res.extra_info.iteration_count,
             "write_s": timer.timers["write_nl_file"].total_time,
             "sizes": sizes, "versions": _versions(res.solver_version)}
+
+
+def _load_last_point(res) -> None:
+    """Load the solver's final point, optimal or not (an iteration limit keeps its iterate).
+
+    Without a point (a solver error) the variables keep their seeds.
+    """
+    from pyomo.contrib.solver.common.results import SolutionStatus
+
+    if res.solution_status != SolutionStatus.noSolution:
+        res.solution_loader.load_vars()
 
 
 def solve(demo: str | None = None, *, problem: str | Path | None = None,
