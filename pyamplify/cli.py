@@ -17,11 +17,19 @@ def _cmd_import_amplify(args: argparse.Namespace) -> int:
     return 0
 
 
+def _options(words: list[str]) -> dict[str, str]:
+    """KEY=VALUE words of -o as a dict; a word without '=' is a usage error."""
+    bad = [w for w in words if "=" not in w or w.startswith("=")]
+    if bad:
+        raise AmplifyError(f"solver option {bad[0]!r} is not KEY=VALUE (e.g. -o max_iter=50)")
+    return dict(w.split("=", 1) for w in words)
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from pyamplify.api import solve
 
     result = solve(args.demo, problem=args.problem, data=args.data, solver=args.solver,
-                   options=dict(kv.split("=", 1) for kv in args.option), tee=args.tee)
+                   options=_options(args.option), tee=args.tee)
     print(result.summary())
     if args.json:
         print(json.dumps(result.to_json()))

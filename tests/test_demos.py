@@ -74,3 +74,30 @@ def test_cli_unknown_demo_is_one_line_error():
                           capture_output=True, text=True)
     assert proc.returncode == 2
     assert "no such problem file" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_cli_bad_solver_option_is_one_line_error():
+    proc = subprocess.run([sys.executable, "-m", "pyamplify.cli", "run", "moving_block",
+                           "-o", "max_iter"], capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert "max_iter" in proc.stderr and "KEY=VALUE" in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_iteration_limit_is_a_status_not_an_error():
+    r = pyamplify.solve("acrobot", options={"max_iter": 3})
+    assert r.status == "iterationLimit" and r.iterations == 3
+    assert r.objective is not None and r.max_violation > 1e-6
+
+
+def test_cli_iteration_limit_with_string_option():
+    proc = subprocess.run([sys.executable, "-m", "pyamplify.cli", "run", "moving_block",
+                           "-o", "max_iter=3", "--json"], capture_output=True, text=True)
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr
+    record = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert record["status"] == "iterationLimit" and record["iterations"] == 3
+
+
+def test_solver_error_is_a_status_not_an_exception():
+    r = pyamplify.solve("moving_block", options={"no_such_option": 1})
+    assert r.status == "error" and r.iterations in (None, 0)
