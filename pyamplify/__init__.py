@@ -25,6 +25,8 @@ _EXPORTS = {
     "quadrature": "pyamplify.runge_kutta",
     "solve": "pyamplify.api",
     "dynamics": "pyamplify.api",
+    "constraint_kinematics": "pyamplify.api",
+    "PhaseKinematics": "pyamplify.api",
     "SolveResult": "pyamplify.api",
 }
 __all__ = sorted(_EXPORTS)

@@ -195,19 +195,34 @@ _SINGLE_POINT_GRID = {
     "subphases": {(1.1, "PHASE"): 1, (1.1, "BEG"): 0, (1.1, "END"): 0},
 }
 _ROBOT_FIELDS = ("nq", "robot", "spat_ag")
+_CONSTRAINT_FIELDS = ("nr", "constraint")
 
 
-def _robot_data(data) -> dict:
-    """nq, robot and spat_ag from a path, a data dict or an object with ``to_data()``."""
+def _robot_data(data, fields: tuple[str, ...] = _ROBOT_FIELDS) -> dict:
+    """The ``fields`` of a data path, a data dict or an object with ``to_data()``."""
     if hasattr(data, "to_data"):
         data = data.to_data()
     if isinstance(data, (str, Path)):
-        from pyamplify.core import amplify_model
-
-        portal = data_portal(amplify_model(), data)
-        return {name: portal.data(name) for name in _ROBOT_FIELDS if name in portal.keys()}
+        portal = data_portal(None, data)
+        return {name: portal.data(name) for name in fields if name in portal.keys()}
     d = normalise(data)[None]
-    return {name: d[name] for name in _ROBOT_FIELDS if name in d}
+    return {name: (d[name][None] if set(d[name]) == {None} else d[name])
+            for name in fields if name in d}
+
+
+def _state_instance(data, q, v, fields: tuple[str, ...], grid: dict):
+    """Instance of the core model on ``grid`` with q, v set at every grid point."""
+    from pyamplify.core import amplify_model
+
+    inst = instantiate(amplify_model("state"), normalise(_robot_data(data, fields) | grid))
+    q, v = np.asarray(q, float), np.asarray(v, float)
+    n = len(inst.Q)
+    if q.shape != (n,) or v.shape != (n,):
+        raise AmplifyError(f"q and v must have shape ({n},), got {q.shape} and {v.shape}")
+    for k in inst.GRID0:
+        for j in inst.Q:
+            inst.q[j, k].value, inst.v[j, k].value = q[j - 1], v[j - 1]
+    return inst
 
 
 def dynamics(data, q, v) -> tuple[np.ndarray, np.ndarray]:
@@ -216,18 +231,10 @@ def dynamics(data, q, v) -> tuple[np.ndarray, np.ndarray]:
     ``data``: a data file (.dat/.json, or an original Amplify .dat), a data dict, or robot
     data with ``to_data()``; only nq, robot and spat_ag are used.
     """
-    from pyamplify.core import amplify_model
-
-    robot = _robot_data(data)
-    inst = instantiate(amplify_model("dynamics"), normalise(robot | _SINGLE_POINT_GRID))
-    q, v = np.asarray(q, float), np.asarray(v, float)
-    n = len(inst.Q)
-    if q.shape != (n,) or v.shape != (n,):
-        raise AmplifyError(f"q and v must have shape ({n},), got {q.shape} and {v.shape}")
-    for j in inst.Q:
-        inst.q[j, 0].value, inst.v[j, 0].value = q[j - 1], v[j - 1]
     from pyamplify.crba import M_entry
 
+    inst = _state_instance(data, q, v, _ROBOT_FIELDS, _SINGLE_POINT_GRID)
+    n = len(inst.Q)
     M, cache = np.zeros((n, n)), {}
     for i in inst.Q:
         for j in inst.Q:
@@ -236,3 +243,53 @@ def dynamics(data, q, v) -> tuple[np.ndarray, np.ndarray]:
     b = np.array([evaluate(inst.b[j, 0], cache) if j in inst.B_IDX else 0.0 for j in inst.Q])
     return M, b
 
+
+@dataclass
+class PhaseKinematics:
+    """Constraint kinematics of one phase at one state (paper Alg. 3).
+
+    ``rows``: the Jacobian rows CON_J (table ROW numbers), ``J[n, j]`` for rows[n] and joint
+    j + 1; ``motion_rows``: CON_M; ``phi`` = J-dot q-dot and ``y`` (rad / m) on motion_rows.
+    Rows use the frame their F_O chooses (body-fixed {k} or world-aligned {k-bar}).
+    """
+
+    rows: list[int]
+    J: np.ndarray
+    motion_rows: list[int]
+    phi: np.ndarray
+    y: np.ndarray
+
+
+def _phase_grid(data) -> dict:
+    """One grid point per phase of the constraint table (points 0, 1, ... in phase order)."""
+    table = _robot_data(data, _CONSTRAINT_FIELDS).get("constraint", {})
+    phases = sorted({int(float(x)) for (e, col), x in table.items() if col == "PHASE"}) or [1]
+    subs = [p + 0.1 for p in phases]
+    grid = {"GRID_MAX": len(phases) - 1, "SUBPHASES": subs, "DAT_MODULES": ["KINEMATICS"],
+            "DAT_GRID": {"KINEMATICS": list(range(len(phases)))}, "subphases": {}}
+    for n, s in enumerate(subs):
+        grid["subphases"].update({(s, "PHASE"): int(s), (s, "BEG"): n, (s, "END"): n})
+    return grid
+
+
+def constraint_kinematics(data, q, v) -> dict[int, PhaseKinematics]:
+    """J, phi = J-dot q-dot and y of every phase at (q, v), from the model's own Expressions.
+
+    ``data``: a data file, a data dict or robot data; nq, robot, spat_ag, nr and constraint
+    are used. Units: J in m or 1 per joint unit, phi in m/s^2 or rad/s^2, y in m or rad.
+    """
+    from pyamplify.tja import jac_view
+
+    inst = _state_instance(data, q, v, _ROBOT_FIELDS + _CONSTRAINT_FIELDS, _phase_grid(data))
+    out, cache = {}, {}
+    for n, i in enumerate(inst.PHASES):
+        rows, mrows = list(inst.CON_J[i]), list(inst.CON_M[i])
+        J = np.zeros((len(rows), len(inst.Q)))
+        for a, r in enumerate(rows):
+            for j, Jj in jac_view(inst, i, r, n).items():
+                J[a, j - 1] = evaluate(Jj, cache)
+        out[i] = PhaseKinematics(
+            rows=rows, J=J, motion_rows=mrows,
+            phi=np.array([evaluate(inst.phi[i, r, n], cache) for r in mrows]),
+            y=np.array([evaluate(inst.y[i, r, n], cache) for r in mrows]))
+    return out

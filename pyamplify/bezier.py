@@ -13,9 +13,10 @@ Reads (data): BEZ_LBLS; bez[l, col], col in BEZ_COLS = DER, CP_ROW, CP_COL;
 Provides:
     BEZ_SUB                 pairs (l, s), s in BEZ_SUBGRID[l]
     BEZ_GRID                integer grid labels BEG..END of every sub-grid (contributes to GRID[0])
+Provides (``declare``, after the grid):
     BEZ_CTL_IDX             (l, s, r, c): row r in 0..CP_ROW-1, control point c in 0..CP_COL-1
     bez_ctls[l, s, r, c]    control points (free)
-    BEZ_TAU_IDX             (l, s, k): k in BEG..END of sub-grid s
+    BEZ_TAU_IDX             (l, s, k): every grid point k in [BEG, END] of sub-grid s
     bez_tau[l, s, k]        curve parameter in [0, 1]
     BEZ_Y_IDX               (l, s, r, d, k), d in 0..DER
     bez_y[l, s, r, d, k]    d-th derivative w.r.t. tau of row r of curve (l, s) at bez_tau[l, s, k]
@@ -108,8 +109,13 @@ def _ncp(m, l) -> int:
     return n
 
 
-def declare(m) -> None:
-    """Declare the Bezier data, control points, curve parameters and curve expressions."""
+def _sub_points(m, l, s) -> list:
+    span = _sub_range(m, l, s)
+    return [k for k in m.GRID0 if span.start <= k <= span.stop - 1]
+
+
+def declare_grid(m) -> None:
+    """Declare the Bezier data and the integer grid points the curves need."""
     m.BEZ_LBLS = Set(within=Any, ordered=True)
     m.BEZ_COLS = Set(initialize=BEZ_COLS, ordered=True)
     m.bez = Param(m.BEZ_LBLS, m.BEZ_COLS, within=NonNegativeIntegers)
@@ -121,6 +127,9 @@ def declare(m) -> None:
     m.BEZ_GRID = Set(within=Reals, ordered=True, initialize=lambda m: sorted(
         {k for (l, s) in m.BEZ_SUB for k in _sub_range(m, l, s)}))
 
+
+def declare(m) -> None:
+    """Declare the control points, curve parameters and curve expressions on GRID[0]."""
     m.BEZ_CTL_IDX = Set(dimen=4, ordered=True, initialize=lambda m: [
         (l, s, r, c) for (l, s) in m.BEZ_SUB for r in range(int(m.bez[l, "CP_ROW"]))
         for c in range(_ncp(m, l))])
@@ -129,14 +138,14 @@ def declare(m) -> None:
                      initialize=lambda m, l, s, r, c: m.bez_ctls_seed[l, s, r, c])
 
     m.BEZ_TAU_IDX = Set(dimen=3, ordered=True, initialize=lambda m: [
-        (l, s, k) for (l, s) in m.BEZ_SUB for k in _sub_range(m, l, s)])
+        (l, s, k) for (l, s) in m.BEZ_SUB for k in _sub_points(m, l, s)])
     m.bez_tau_seed = Param(m.BEZ_TAU_IDX, within=Reals, default=0)
     m.bez_tau = Var(m.BEZ_TAU_IDX, bounds=(0, 1),
                     initialize=lambda m, l, s, k: m.bez_tau_seed[l, s, k])
 
     m.BEZ_Y_IDX = Set(dimen=5, ordered=True, initialize=lambda m: [
         (l, s, r, d, k) for (l, s) in m.BEZ_SUB for r in range(int(m.bez[l, "CP_ROW"]))
-        for d in range(int(m.bez[l, "DER"]) + 1) for k in _sub_range(m, l, s)])
+        for d in range(int(m.bez[l, "DER"]) + 1) for k in _sub_points(m, l, s)])
     m.bez_y = Expression(m.BEZ_Y_IDX, rule=_bez_y)
 
 

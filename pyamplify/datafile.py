@@ -45,8 +45,9 @@ def _amplify_json(path: Path) -> Path:
     return Path(tmp.name)
 
 
-def data_portal(model: AbstractModel, source: str | Path) -> DataPortal:
-    """Load a data file for ``model`` into a DataPortal, naming the file on errors."""
+def data_portal(model: AbstractModel | None, source: str | Path) -> DataPortal:
+    """Load a data file for ``model`` (None: every entry) into a DataPortal, naming the file
+    on errors."""
     path = Path(source)
     if not path.is_file():
         raise DataError("no such data file", file=str(path),
@@ -56,6 +57,10 @@ def data_portal(model: AbstractModel, source: str | Path) -> DataPortal:
                         fix="use a Pyomo .dat or .json file")
     converted = _amplify_json(path) if path.suffix == ".dat" and is_amplify_dat(path) else None
     try:
+        if model is None:
+            portal = DataPortal()
+            portal.load(filename=str(converted or path))
+            return portal
         return DataPortal(model=model, filename=str(converted or path))
     except AmplifyError:
         raise

@@ -2,7 +2,7 @@ import math
 
 import numpy as np
 import pytest
-from pyomo.environ import AbstractModel, value
+from pyomo.environ import AbstractModel, Set, value
 
 from pyamplify import bezier
 from pyamplify.bezier import bezier_expr, bezier_matrix, bezier_terms, falling
@@ -111,6 +111,8 @@ def _data():
 
 def _instance():
     m = AbstractModel()
+    bezier.declare_grid(m)
+    m.GRID0 = Set(ordered=True, initialize=lambda m: sorted([*m.BEZ_GRID, 2.5, 6.5]))
     bezier.declare(m)
     return m.create_instance(data=_data())
 
@@ -122,7 +124,8 @@ def test_declare_structure():
     assert value(i.bez_ctls["a", 1, 1, 3]) == 0.5 and value(i.bez_ctls["a", 1, 0, 0]) == 0
     assert i.bez_tau["b", 2, 5].bounds == (0, 1)
     assert ("b", 1, 5) in i.bez_tau and ("b", 2, 4) not in i.bez_tau
-    assert len(i.bez_y) == 2 * 3 * 4 + 1 * 3 * (4 + 3)
+    assert ("a", 1, 2.5) in i.bez_tau and ("b", 2, 6.5) in i.bez_tau  # stage points too
+    assert len(i.bez_y) == 2 * 3 * 5 + 1 * 3 * (5 + 4)
 
 
 def test_declare_matches_pure_functions():
