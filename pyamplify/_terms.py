@@ -110,6 +110,11 @@ def dot(c: dict, x: dict) -> list[tuple]:
     return terms(*(term(1.0, c[a], x[a]) for a in c if a in x))
 
 
+def not_zero(found: list[tuple]) -> bool:
+    """False for an empty term list or constants summing to zero."""
+    return _classify(found) != "zero"
+
+
 def _classify(found: list[tuple]):
     """'zero', a float constant, 'alias' or 'expr' for an entry's pattern-pass terms."""
     if not found:

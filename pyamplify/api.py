@@ -278,7 +278,7 @@ def constraint_kinematics(data, q, v) -> dict[int, PhaseKinematics]:
     ``data``: a data file, a data dict or robot data; nq, robot, spat_ag, nr and constraint
     are used. Units: J in m or 1 per joint unit, phi in m/s^2 or rad/s^2, y in m or rad.
     """
-    from pyamplify.tja import jac_view
+    from pyamplify.tja import jac_view, row_value
 
     inst = _state_instance(data, q, v, _ROBOT_FIELDS + _CONSTRAINT_FIELDS, _phase_grid(data))
     out, cache = {}, {}
@@ -290,6 +290,6 @@ def constraint_kinematics(data, q, v) -> dict[int, PhaseKinematics]:
                 J[a, j - 1] = evaluate(Jj, cache)
         out[i] = PhaseKinematics(
             rows=rows, J=J, motion_rows=mrows,
-            phi=np.array([evaluate(inst.phi[i, r, n], cache) for r in mrows]),
-            y=np.array([evaluate(inst.y[i, r, n], cache) for r in mrows]))
+            phi=np.array([evaluate(row_value(inst, "phi", i, r, n), cache) for r in mrows]),
+            y=np.array([evaluate(row_value(inst, "y", i, r, n), cache) for r in mrows]))
     return out

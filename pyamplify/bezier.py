@@ -18,9 +18,10 @@ Provides (``declare``, after the grid):
     bez_ctls[l, s, r, c]    control points (free)
     BEZ_TAU_IDX             (l, s, k): every grid point k in [BEG, END] of sub-grid s
     bez_tau[l, s, k]        curve parameter in [0, 1]
-    BEZ_Y_IDX               (l, s, r, d, k), d in 0..DER
+    BEZ_Y_IDX               (l, s, r, d, k), d in 0..min(DER, degree)
     bez_y[l, s, r, d, k]    d-th derivative w.r.t. tau of row r of curve (l, s) at bez_tau[l, s, k]
-Structural zeros: terms with B_rc = 0 or r < d never enter bez_y (d > degree gives 0).
+Structural zeros: terms with B_rc = 0 or r < d never enter bez_y; derivatives above the
+degree are zero and have no entry (``bez_value`` returns 0 for them).
 Index convention follows the AMPL data (five-link-tropic.dat: ``var bez_ctls := [1,1,*,:]``):
 rows and control points count from 0, each sub-grid has its own control points and tau.
 """
@@ -145,10 +146,19 @@ def declare(m) -> None:
 
     m.BEZ_Y_IDX = Set(dimen=5, ordered=True, initialize=lambda m: [
         (l, s, r, d, k) for (l, s) in m.BEZ_SUB for r in range(int(m.bez[l, "CP_ROW"]))
-        for d in range(int(m.bez[l, "DER"]) + 1) for k in _sub_points(m, l, s)])
+        for d in range(min(int(m.bez[l, "DER"]), _ncp(m, l) - 1) + 1)
+        for k in _sub_points(m, l, s)])
     m.bez_y = Expression(m.BEZ_Y_IDX, rule=_bez_y)
 
 
 def _bez_y(m, l, s, r, d, k):
     P = [m.bez_ctls[l, s, r, c] for c in range(_ncp(m, l))]
     return bezier_expr(P, m.bez_tau[l, s, k], d)
+
+
+def bez_value(m, l, s, r: int, d: int, k):
+    """bez_y[l, s, r, d, k], or 0.0 when d exceeds the curve's degree (structural zero)."""
+    if d > int(m.bez[l, "DER"]):
+        raise DataError(f"curve {l} provides derivatives up to {int(m.bez[l, 'DER'])}, not {d}",
+                        field="bez.DER", fix=f"set bez[{l}, DER] to at least {d}")
+    return m.bez_y[l, s, r, d, k] if d < _ncp(m, l) else 0.0

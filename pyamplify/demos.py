@@ -6,6 +6,9 @@ DEMOS: dict[str, tuple[str, str]] = {
     "cart_pole_force": ("cart_pole_force", "cart_pole_force"),
     "cart_pole_time": ("cart_pole_time", "cart_pole_time"),
     "moving_block": ("moving_block", "moving_block"),
+    "five_link": ("five_link", "five_link"),
+    "five_link_phc": ("five_link_phc", "five_link_phc"),
+    "biped_hzd": ("biped_hzd", "biped_hzd"),
 }
 
 # Objectives published by Amplify (benchmark.csv, Ipopt 3.12.13, default options).
@@ -14,4 +17,7 @@ PUBLISHED = {
     "cart_pole_force": 229.2912807061394,
     "cart_pole_time": 1.1459372561375376,
     "moving_block": 12.0558576371725,
+    "five_link": 260.4300852955142,
+    "five_link_phc": 443.14228437220777,
+    "biped_hzd": 5.730000208385529,
 }

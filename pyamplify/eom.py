@@ -24,7 +24,7 @@ from pyomo.environ import BuildAction, Constraint, Expression, Param, Reals, Set
 from pyamplify import _terms as T
 from pyamplify.crba import M_entry
 from pyamplify.errors import DataError
-from pyamplify.tja import jac_view
+from pyamplify.tja import jac_view, row_value
 
 
 def eom_terms(m, j, k) -> list:
@@ -72,7 +72,9 @@ def j_dot(m, i, r, k, x) -> list:
 
 def _cona(m, i, r, k):
     found = j_dot(m, i, r, k, lambda j: m.a[j, k])
-    return T.total(found + [(1.0, m.phi[i, r, k]), (-1.0, m.gdd_des[i, r, k])]) == 0
+    if (i, r, k) in m.phi:
+        found.append((1.0, m.phi[i, r, k]))
+    return T.total(found + [(-1.0, m.gdd_des[i, r, k])]) == 0
 
 
 # ------------------------------------------------------------------ impacts (catalog A.5)
@@ -142,7 +144,9 @@ def declare(m) -> None:
     m.EOM = Constraint(m.PHASE_GRID, m.Q, rule=lambda m, i, k, j: _eom(m, i, j, k))
     for name in ("g_des", "gd_des", "gdd_des"):
         _seeded(m, name, m.CON_MGRID)
-    m.CONQ = Constraint(m.CON_MGRID, rule=lambda m, i, r, k: m.y[i, r, k] == m.g_des[i, r, k])
-    m.CONV = Constraint(m.CON_MGRID, rule=lambda m, i, r, k: m.yd[i, r, k] == m.gd_des[i, r, k])
+    m.CONQ = Constraint(m.CON_MGRID, rule=lambda m, i, r, k: (
+        row_value(m, "y", i, r, k) == m.g_des[i, r, k]))
+    m.CONV = Constraint(m.CON_MGRID, rule=lambda m, i, r, k: (
+        row_value(m, "yd", i, r, k) == m.gd_des[i, r, k]))
     m.CONA = Constraint(m.CON_MGRID, rule=_cona)
     declare_impacts(m)

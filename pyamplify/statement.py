@@ -6,10 +6,16 @@ on it (a fixed value when the bounds meet), those with none are checked and drop
 repeats until nothing changes. Every route to a solver then sees the same NLP, including
 Pyomo's legacy ``SolverFactory('ipopt')`` / ``pyomo solve``, whose NL writer skips presolve.
 
+A name may come with a filter on its indices, as AMPL's ``CONQ[i, r, k]: r <= 2``:
+``("CONQ", lambda m, i, r, k: r <= 2)`` keeps only the entries the filter accepts (for a
+variable: frees only those entries and fixes the others); it gets the instance first.
+
 Call ``problem(model, ...)`` last in a problem file: it appends a BuildAction that applies
 the statement when the instance is created, so every route (Python, ``pyomo solve``) gets it.
 """
 from __future__ import annotations
+
+from typing import Callable
 
 from pyomo.environ import BuildAction, Constraint, Objective, Var, value
 from pyomo.repn import generate_standard_repn
@@ -17,10 +23,32 @@ from pyomo.repn import generate_standard_repn
 from pyamplify.errors import ModelError
 
 
-def problem(model, objective: str, variables: list[str], constraints: list[str]) -> None:
-    """Declare the NLP of ``model``: one objective, the free variables and the constraints."""
+Selection = str | tuple[str, Callable[..., bool]]
+
+
+def problem(model, objective: str, variables: list[Selection],
+            constraints: list[Selection]) -> None:
+    """Declare the NLP of ``model``: one objective, the free variables and the constraints.
+
+    Each variable or constraint is a component name, or (name, filter on its index).
+    """
     spec = (objective, tuple(variables), tuple(constraints))
     model.PROBLEM = BuildAction(rule=lambda m: apply_problem(m, *spec))
+
+
+def _filters(selection) -> dict[str, Callable[..., bool] | None]:
+    """name -> index filter (None: every index) of a list of selections."""
+    out = {}
+    for item in selection:
+        name, keep = (item, None) if isinstance(item, str) else item
+        out[name] = keep
+    return out
+
+
+def _kept(m, keep, index) -> bool:
+    if keep is None:
+        return True
+    return bool(keep(m, *index) if isinstance(index, tuple) else keep(m, index))
 
 
 def _check_names(m, names, ctype, what: str) -> None:
@@ -32,21 +60,27 @@ def _check_names(m, names, ctype, what: str) -> None:
 
 def apply_problem(m, objective: str, variables, constraints) -> None:
     """Fix, deactivate and presolve instance ``m`` according to the problem statement."""
+    free, active = _filters(variables), _filters(constraints)
     _check_names(m, [objective], Objective, "objective")
-    _check_names(m, variables, Var, "variables")
-    _check_names(m, constraints, Constraint, "constraints")
+    _check_names(m, free, Var, "variables")
+    _check_names(m, active, Constraint, "constraints")
     for obj in m.component_objects(Objective, descend_into=False):
         obj.activate() if obj.local_name == objective else obj.deactivate()
     for var in m.component_objects(Var, descend_into=False):
-        if var.local_name not in variables:
-            for vd in var.values():
+        keep = free.get(var.local_name, False)
+        for index, vd in var.items():
+            if keep is False or not _kept(m, keep, index):
                 vd.fix(vd.value if vd.value is not None else 0.0)
     presolvable = []
     for con in m.component_objects(Constraint, descend_into=False):
-        if con.local_name not in constraints:
-            con.deactivate()
-        elif con.local_name not in m.CORE_CONSTRAINTS or con.local_name in m.LINEAR_CONSTRAINTS:
-            presolvable += list(con.values())
+        keep = active.get(con.local_name, False)
+        presolve = (con.local_name not in m.CORE_CONSTRAINTS
+                    or con.local_name in m.LINEAR_CONSTRAINTS)
+        for index, cd in con.items():
+            if keep is False or not _kept(m, keep, index):
+                cd.deactivate()
+            elif presolve:
+                presolvable.append(cd)
     linear_presolve(presolvable)
 
 

@@ -31,6 +31,8 @@ Provides (world coordinates unless stated; m, rad, s):
     J[(i, r), j, k]     row r of J^i, r in CON_J[i], at k in GRID[i] (JAC_NZ: nonzeros only)
     phi[i, r, k]        J-dot q-dot of the motion rows, (i, r, k) in CON_MGRID
     y[i, r, k], yd[i, r, k]     output and its rate J q-dot of the motion rows
+                        (PHI_IDX, Y_IDX, YD_IDX: rows that are not identically zero, e.g.
+                        a frame fixed to the world has no yd and phi; use ``row_value``)
 Every quantity is constant-folded and sparse (pyamplify._terms): zero entries are absent,
 constants are floats, single-factor entries are aliases.
 """
@@ -362,9 +364,18 @@ def _phase_grid(m, owner):
 
 
 def _row_expression(m, name: str, terms_of) -> None:
-    """Expression <name>[i, r, k] on CON_MGRID (0 for rows without terms)."""
-    setattr(m, name, Expression(m.CON_MGRID, rule=lambda m, i, r, k: (
-        T.total(terms_of(m, i, r, k)) if terms_of(m, i, r, None) else 0.0)))
+    """Expression <name>[i, r, k] on the rows of CON_MGRID that are not identically zero."""
+    idx = Set(dimen=3, ordered=True, initialize=lambda m: [
+        (i, r, k) for (i, r) in m.CON_MROWS if T.not_zero(terms_of(m, i, r, None))
+        for k in m.GRID[i]])
+    setattr(m, f"{name.upper()}_IDX", idx)
+    setattr(m, name, Expression(idx, rule=lambda m, i, r, k: T.total(terms_of(m, i, r, k))))
+
+
+def row_value(m, name: str, i, r, k):
+    """Entry (i, r, k) of the row quantity ``name`` (y, yd or phi); 0.0 where it is zero."""
+    comp = getattr(m, name)
+    return comp[i, r, k] if (i, r, k) in comp else 0.0
 
 
 def declare(m) -> None:

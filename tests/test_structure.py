@@ -149,6 +149,20 @@ def acrobot():
     return instantiate(model, ROOT / "data" / "acrobot.dat")
 
 
+def _demo_instance(demo: str):
+    return instantiate(load_problem(ROOT / "problems" / f"{demo}.py"), ROOT / "data" / f"{demo}.dat")
+
+
+@pytest.fixture(scope="module")
+def five_link():
+    return _demo_instance("five_link")
+
+
+@pytest.fixture(scope="module")
+def biped_hzd():
+    return _demo_instance("biped_hzd")
+
+
 # ------------------------------------------------------------------ tests: NL Jacobian
 
 
@@ -329,7 +343,7 @@ def test_zero_term_detector_detects():
     assert zero_terms(m.x * m.x + m.x) == []
 
 
-@pytest.mark.parametrize("which", ["acrobot", "branch"])
+@pytest.mark.parametrize("which", ["acrobot", "branch", "five_link", "biped_hzd"])
 def test_no_zero_products_in_named_expressions(which, request):
     inst = request.getfixturevalue(which)
     n = 0
