@@ -15,7 +15,7 @@ from pyomo.environ import Constraint, Objective
 
 from pyamplify import amplify_model, control_effort, first_node, last_node, problem
 from pyamplify.biped import (STEP_CONSTRAINTS, declare_gait_data, declare_step_limits,
-                             declare_swing, pre_node, state)
+                             declare_swing, state)
 
 
 def _links(m) -> list[int]:

@@ -42,8 +42,12 @@ def component_view(m, name: str, nz_name: str, owner, k=None, symmetric: bool = 
     ``owner`` is a link or a tuple of links; k None gives the pattern view. With
     ``symmetric`` the pattern is an upper triangle and both (r, c) and (c, r) are keyed.
     """
-    get = None if k is None else (lambda key: getattr(m, name)[_tup(owner) + _tup(key) + (k,)])
-    return (symmetric_view if symmetric else view)(getattr(m, nz_name)[owner], get)
+    cache = m.__dict__.setdefault("_view_cache", {})
+    key = (name, owner, k)
+    if key not in cache:
+        get = None if k is None else (lambda e: getattr(m, name)[_tup(owner) + _tup(e) + (k,)])
+        cache[key] = (symmetric_view if symmetric else view)(getattr(m, nz_name)[owner], get)
+    return cache[key]
 
 
 def symmetric_view(keys: Iterable, get: Callable | None = None) -> dict:
@@ -137,7 +141,7 @@ def declare_quantity(m, name: str, owners: str, keys, terms_of: Callable,
     """Declare quantity <name>[owner, key, k] for owners of the ordered Set ``owners``.
 
     ``keys`` is a tuple or a function of the instance returning one; ``grid_of(m, owner)``
-    gives the grid points of an owner (default GRID[0]); ``owner_dim`` is the length of an
+    gives the grid points of an owner (default DYN_GRID); ``owner_dim`` is the length of an
     owner tuple. Owners are classified in their set order, so a recursion may read
     the views of owners earlier in the set.
     """
@@ -154,7 +158,7 @@ def declare_quantity(m, name: str, owners: str, keys, terms_of: Callable,
         return [key for key, kd in kinds.items() if kd == "expr"]
 
     def index(m):
-        grid = grid_of or (lambda m, o: m.GRID0)
+        grid = grid_of or (lambda m, o: m.DYN_GRID)
         return [(o, key, k) for o in getattr(m, owners) for key in getattr(m, nz_name)[o]
                 for k in grid(m, o)]
 
@@ -173,6 +177,9 @@ def declare_quantity(m, name: str, owners: str, keys, terms_of: Callable,
 
 def quantity_view(m, name: str, owner, terms_of: Callable, k=None) -> dict:
     """View key -> float | component | PATTERN of quantity <name> of ``owner`` at k."""
+    views = m.__dict__.setdefault("_quantity_views", {})
+    if k is not None and (name, owner, k) in views:
+        return views[name, owner, k]
     kinds = _kinds(m, name).get(owner, {})
     if k is None:
         return {key: (kd if isinstance(kd, float) else PATTERN) for key, kd in kinds.items()}
@@ -188,4 +195,5 @@ def quantity_view(m, name: str, owner, terms_of: Callable, k=None) -> dict:
             if ck not in cache:
                 cache[ck] = terms_of(m, owner, key, k)[0][1]
             out[key] = cache[ck]
+    views[name, owner, k] = out
     return out

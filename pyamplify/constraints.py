@@ -13,6 +13,7 @@ Provides:
     CON_M, CON_F, CON_J[i]  motions P + V, forces P + U, Jacobians M + F
     CON_MROWS, CON_FROWS    pairs (i, r) with r in CON_M[i], resp. CON_F[i]
     CON_MGRID, CON_FGRID    triples (i, r, k) of those rows at the grid points k of phase i
+                        (CON_MGRID: only where the dynamics are built, DYN_GRID)
     A_con[i]            union of the paths A[b] of the bodies b of phase i's entries, ascending
     CON_FRAME[e]        the first entry with the same BODY and F_* pose (frames are shared)
     CON_FRAMES          those representative entries
@@ -126,7 +127,7 @@ def declare(m) -> None:
     m.CON_FROWS = Set(dimen=2, ordered=True, initialize=lambda m: [
         (i, r) for i in m.PHASES for r in m.CON_F[i]])
     m.CON_MGRID = Set(dimen=3, ordered=True, initialize=lambda m: [
-        (i, r, k) for (i, r) in m.CON_MROWS for k in m.GRID[i]])
+        (i, r, k) for (i, r) in m.CON_MROWS for k in m.GRID[i] if k in m.DYN_GRID])
     m.CON_FGRID = Set(dimen=3, ordered=True, initialize=lambda m: [
         (i, r, k) for (i, r) in m.CON_FROWS for k in m.GRID[i]])
     m.A_con = Set(m.PHASES, ordered=True, initialize=lambda m, i: sorted(

@@ -7,15 +7,34 @@ model with their objective and constraints, then call ``pyamplify.problem``.
 """
 from __future__ import annotations
 
+from typing import Callable
+
 from pyomo.environ import AbstractModel, Constraint
 
 from pyamplify import (bezier, constraints, crba, eom, grid, rnea, runge_kutta, spatial, state,
                        tja, tree)
+from pyamplify.errors import ModelError
+
+EOM_FORMS = ("rnea", "crba")
 
 
-def amplify_model(name: str = "amplify") -> AbstractModel:
-    """Return the abstract core model; instantiate it with a data file or data dict."""
+def amplify_model(name: str = "amplify", eom_form: str = "rnea",
+                  dynamics_nodes: Callable | None = None) -> AbstractModel:
+    """Return the abstract core model; instantiate it with a data file or data dict.
+
+    ``eom_form`` chooses the left side of EOM: "rnea" (inverse dynamics tau(q, v, a) by
+    Alg. 2 with accelerations, the default) or "crba" (M(q) a + b(q, v) from Alg. 1 and 2).
+    Both are M a + b; M and b are declared either way.
+    ``dynamics_nodes(m)`` (default: every grid point) lists the grid points where the
+    dynamics, kinematics and output constraints are built (grid.DYN_GRID); AMPL builds
+    only what a problem uses, Pyomo builds every declared entry, so a problem that imposes
+    the dynamics on a subset of its nodes says so here.
+    """
+    if eom_form not in EOM_FORMS:
+        raise ModelError(f"eom_form {eom_form!r} is not one of {EOM_FORMS}")
     m = AbstractModel(name=name)
+    m.EOM_FORM = eom_form
+    m.DYNAMICS_NODES = dynamics_nodes
     grid.declare_labels(m)
     runge_kutta.declare_tableaux(m)
     bezier.declare_grid(m)
@@ -32,5 +51,5 @@ def amplify_model(name: str = "amplify") -> AbstractModel:
     runge_kutta.declare(m)
     bezier.declare(m)
     m.CORE_CONSTRAINTS = frozenset(c.local_name for c in m.component_objects(Constraint))
-    m.LINEAR_CONSTRAINTS = frozenset(runge_kutta.LINEAR_CONSTRAINTS) | {"TPI", "POSTQ"}
+    m.PRESOLVE_CONSTRAINTS = frozenset(runge_kutta.PRESOLVE_CONSTRAINTS) | {"TPI", "POSTQ"}
     return m

@@ -1,6 +1,6 @@
 """Composite rigid body algorithm (paper Alg. 1): the joint-space mass matrix M(q).
 
-Reads: L1, Lm1, P, C, A (tree); X_up, X_UP_NZ, spat_s, spat_I (spatial) on GRID[0].
+Reads: L1, Lm1, P, C, A (tree); X_up, X_UP_NZ, spat_s, spat_I (spatial) on DYN_GRID.
 Provides:
     IC[i, r, c, k]      composite inertia of the subtree at i, body-i frame, upper triangle
                         r <= c only (IC_NZ[i]); kg, kg m, kg m^2
@@ -65,23 +65,23 @@ def _pairs(m):
 
 
 def declare(m) -> None:
-    """Declare Algorithm 1 as recursive Expressions over GRID[0]."""
+    """Declare Algorithm 1 as recursive Expressions over DYN_GRID."""
     m.IC_NZ = Set(m.Lm1, dimen=2, ordered=True, initialize=lambda m, i: (
         [] if i == 0 else T.nonzero(_UPPER, lambda rc: ic_terms(m, i, rc))))
     m.IC_IDX = Set(dimen=3, ordered=True, initialize=lambda m: [
         (i,) + rc for i in m.Lm1 if i != 0 for rc in m.IC_NZ[i]])
-    m.IC = Expression(m.IC_IDX, m.GRID0,
+    m.IC = Expression(m.IC_IDX, m.DYN_GRID,
                       rule=lambda m, i, r, c, k: T.total(ic_terms(m, i, (r, c), k)))
     m.CRBF_PAIRS = Set(dimen=2, ordered=True, initialize=_pairs)
     m.CRBF_NZ = Set(m.CRBF_PAIRS, ordered=True, initialize=lambda m, i, j: T.nonzero(
         SPAT, lambda r: crbf_terms(m, i, j, r)))
     m.CRBF_IDX = Set(dimen=3, ordered=True, initialize=lambda m: [
         (i, j, r) for (i, j) in m.CRBF_PAIRS for r in m.CRBF_NZ[i, j]])
-    m.CRB_f = Expression(m.CRBF_IDX, m.GRID0,
+    m.CRB_f = Expression(m.CRBF_IDX, m.DYN_GRID,
                          rule=lambda m, i, j, r, k: T.total(crbf_terms(m, i, j, r, k)))
     m.M_IDX = Set(dimen=2, ordered=True, initialize=lambda m: [
         (i, j) for (i, j) in m.CRBF_PAIRS if m_terms(m, i, j)])
-    m.M = Expression(m.M_IDX, m.GRID0, rule=lambda m, i, j, k: T.total(m_terms(m, i, j, k)))
+    m.M = Expression(m.M_IDX, m.DYN_GRID, rule=lambda m, i, j, k: T.total(m_terms(m, i, j, k)))
 
 
 def M_entry(m, i: int, j: int, k):

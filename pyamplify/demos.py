@@ -9,6 +9,9 @@ DEMOS: dict[str, tuple[str, str]] = {
     "five_link": ("five_link", "five_link"),
     "five_link_phc": ("five_link_phc", "five_link_phc"),
     "biped_hzd": ("biped_hzd", "biped_hzd"),
+    "spot_jump_col3": ("spot_jump", "spot_jump_col3"),
+    "spot_jump_rk1": ("spot_jump", "spot_jump_rk1"),
+    "spot_jump_rk4": ("spot_jump", "spot_jump_rk4"),
 }
 
 # Objectives published by Amplify (benchmark.csv, Ipopt 3.12.13, default options).

@@ -5,7 +5,10 @@ Reads: PHASES, PHASE_GRID, PHASE_OF, PIM, t (grid); Q, q, v, a, u (state); M_ent
 Provides:
     f[i, r, k]          constraint force of row r in CON_F[i] at k in GRID[i] (N or N m; seed f_seed)
     JT_f[i, j, k]       sum_r J[i, r, j, k] f[i, r, k] (JTF_IDX: structurally nonzero only)
-    EOM[i, k, j]        M(q) a + b(q, v) - u = J^T f on every phase's grid points
+    EOM[i, k, j]        M(q) a + b(q, v) - u = J^T f on the phases' grid points (DYN_GRID); the
+                        left side is tau(q, v, a) - u from Alg. 2 with accelerations
+                        (EOM_FORM "rnea", the default: the same function, half the
+                        expression graph) or sum_l M_jl a_l + b_j - u_j (EOM_FORM "crba")
     g_des, gd_des, gdd_des[i, r, k]   desired outputs of the motion rows (CON_MGRID; fixed
                         at their seed, default 0, unless a problem frees them)
     CONQ, CONV, CONA[i, r, k]   y = g_des, J v = gd_des, J a + phi = gdd_des
@@ -25,6 +28,11 @@ from pyamplify import _terms as T
 from pyamplify.crba import M_entry
 from pyamplify.errors import DataError
 from pyamplify.tja import jac_view, row_value
+
+
+def id_terms(m, j, k) -> list:
+    """Terms of tau_j(q, v, a) - u_j: inverse dynamics by Alg. 2 with accelerations."""
+    return ([(1.0, m.tau[j, k])] if j in m.TAU_IDX else []) + [(-1.0, m.u[j, k])]
 
 
 def eom_terms(m, j, k) -> list:
@@ -55,7 +63,7 @@ def _jtf_terms(m, i, j, k=None) -> list:
 
 
 def _eom(m, i, j, k):
-    lhs = T.total(eom_terms(m, j, k))
+    lhs = T.total(id_terms(m, j, k) if m.EOM_FORM == "rnea" else eom_terms(m, j, k))
     return lhs == (m.JT_f[i, j, k] if (i, j, k) in m.JTF_IDX else 0)
 
 
@@ -139,9 +147,9 @@ def declare(m) -> None:
     _seeded(m, "f", m.CON_FGRID)
     m.JTF_IDX = Set(dimen=3, ordered=True, initialize=lambda m: [
         (i, j, k) for i in m.PHASES for j in m.Q if _jtf_terms(m, i, j)
-        for k in m.GRID[i]])
+        for k in m.GRID[i] if k in m.DYN_GRID])
     m.JT_f = Expression(m.JTF_IDX, rule=lambda m, i, j, k: T.total(_jtf_terms(m, i, j, k)))
-    m.EOM = Constraint(m.PHASE_GRID, m.Q, rule=lambda m, i, k, j: _eom(m, i, j, k))
+    m.EOM = Constraint(m.DYN_PHASE_GRID, m.Q, rule=lambda m, i, k, j: _eom(m, i, j, k))
     for name in ("g_des", "gd_des", "gdd_des"):
         _seeded(m, name, m.CON_MGRID)
     m.CONQ = Constraint(m.CON_MGRID, rule=lambda m, i, r, k: (

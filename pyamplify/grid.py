@@ -16,6 +16,10 @@ Provides:
     GRID0               the same set as GRID[0], for use as an index set
     GRID_SUB[j]         grid points of subphase j
     PHASE_GRID          pairs (i, k) with k in GRID[i]
+    DYN_GRID            grid points where the dynamics are built (kinematics, M, b, J, EOM
+                        and the output constraints): all of GRID[0] unless the model sets
+                        DYNAMICS_NODES (``amplify_model(dynamics_nodes=...)``)
+    DYN_PHASE_GRID      pairs (i, k) of PHASE_GRID with k in DYN_GRID
     PHASE_OF[k]         phase of grid point k
     t[k]                discretised time (Var, seeded from t_seed)
 """
@@ -119,6 +123,15 @@ def _grid(m, i):
     return [k for k in m.GRID0 if i == 0 or math.floor(subphase_of(m, k)) == i]
 
 
+def _dyn_grid(m):
+    """Grid points that get the dynamics: all, or those the model's DYNAMICS_NODES chooses."""
+    choose = getattr(m, "DYNAMICS_NODES", None)
+    if choose is None:
+        return list(m.GRID0)
+    chosen = set(choose(m))
+    return [k for k in m.GRID0 if k in chosen]
+
+
 def declare(m) -> None:
     """Declare phases, grids and time on ``m`` (after declare_labels and the grid modules)."""
     m.PHASES = Set(initialize=lambda m: sorted({int(math.floor(j)) for j in m.SUBPHASES}))
@@ -131,6 +144,9 @@ def declare(m) -> None:
         k for k in m.GRID0 if _interval(m, j)[0] <= k <= _interval(m, j)[1]])
     m.PHASE_GRID = Set(dimen=2, ordered=True, initialize=lambda m: [
         (i, k) for i in m.PHASES for k in m.GRID[i]])
+    m.DYN_GRID = Set(within=m.GRID0, ordered=True, initialize=_dyn_grid)
+    m.DYN_PHASE_GRID = Set(dimen=2, ordered=True, initialize=lambda m: [
+        (i, k) for (i, k) in m.PHASE_GRID if k in m.DYN_GRID])
     m.PHASE_OF = Param(m.GRID0, initialize=lambda m, k: int(math.floor(subphase_of(m, k))))
     m.t_seed = Param(m.GRID0, default=0, within=Reals)
     m.t = Var(m.GRID0, initialize=lambda m, k: m.t_seed[k])

@@ -26,7 +26,9 @@ from pyomo.environ import (Any, Constraint, NonNegativeIntegers, NonNegativeReal
 from pyamplify.errors import DataError
 from pyamplify.grid import label, subphase_of
 
-LINEAR_CONSTRAINTS = ("ODE_DEFTIME", "ODE_COLTIME", "ODE_DEFSTEP")  # rows the presolve may read
+# rows the presolve reads: linear, or bilinear in h and the state (linear once one is fixed)
+PRESOLVE_CONSTRAINTS = ("ODE_DEFTIME", "ODE_COLTIME", "ODE_DEFSTEP", "ODE_DEFQ", "ODE_DEFV",
+                        "ODE_COLQ", "ODE_COLV")
 
 
 def declare_tableaux(m) -> None:

@@ -6,7 +6,7 @@ motion transform from parent to child coordinates for a child pose (R, r) in the
 X = [E, 0; -E r x, E] with E = R^T (Eq. X). COM and constraint frames use the same twist
 encoding (axis-angle data of Eq. Ep).
 
-Reads: robot[i, col] (tree), q (state), GRID[0] (grid), spat_ag (data).
+Reads: robot[i, col] (tree), q (state), DYN_GRID (grid), spat_ag (data).
 Provides:
     SPAT_M                  1..6
     REVOLUTE, PRISMATIC     joint kinds, decided from the S_* columns at build time
@@ -68,7 +68,11 @@ def _clean(a: np.ndarray) -> np.ndarray:
 
 
 def _row(m, i) -> tuple[float, ...]:
-    return tuple(float(m.robot[i, c]) for c in m.ROBOT_COLS)
+    """Robot-table row of body i as floats (read once per instance)."""
+    rows = m.__dict__.setdefault("_robot_rows", {})
+    if i not in rows:
+        rows[i] = tuple(float(m.robot[i, c]) for c in m.ROBOT_COLS)
+    return rows[i]
 
 
 def _col(row: tuple[float, ...], names: str) -> np.ndarray:
@@ -145,7 +149,10 @@ def link_constants(row: tuple[float, ...], i: int) -> dict:
         low[3:, :3] = -skew(s[3:])
         XJ = {"1": np.eye(6), "q": low}
     coef = {f: _clean(XJ[f] @ XF) for f in XJ}
-    return {"kind": kind, "s": _clean(s), "I": _clean(_body_inertia(row, i)), "X": coef}
+    s, inertia = _clean(s), _clean(_body_inertia(row, i))
+    return {"kind": kind, "s": s, "I": inertia, "X": coef,
+            "s_nz": {r: float(v) for r, v in enumerate(s, start=1) if v},
+            "I_nz": {rc: float(inertia[rc[0] - 1, rc[1] - 1]) for rc in _nz2(inertia)}}
 
 
 def _body_inertia(row, i: int) -> np.ndarray:
@@ -198,17 +205,17 @@ def declare(m) -> None:
     m.X_UP_NZ = Set(m.L1, dimen=2, ordered=True, initialize=_x_pattern)
     m.X_UP_IDX = Set(dimen=3, ordered=True, initialize=lambda m: [
         (i, r, c) for i in m.L1 for (r, c) in m.X_UP_NZ[i]])
-    m.cq = Expression(m.REVOLUTE, m.GRID0, rule=lambda m, i, k: cos(m.q[i, k]))
-    m.sq = Expression(m.REVOLUTE, m.GRID0, rule=lambda m, i, k: sin(m.q[i, k]))
-    m.X_up = Expression(m.X_UP_IDX, m.GRID0, rule=_x_up)
+    m.cq = Expression(m.REVOLUTE, m.DYN_GRID, rule=lambda m, i, k: cos(m.q[i, k]))
+    m.sq = Expression(m.REVOLUTE, m.DYN_GRID, rule=lambda m, i, k: sin(m.q[i, k]))
+    m.X_up = Expression(m.X_UP_IDX, m.DYN_GRID, rule=_x_up)
 
 
 def s_of(m, i) -> dict[int, float]:
-    """Nonzero entries r -> s_i[r] of the motion subspace of joint i."""
-    return {r: float(v) for r, v in enumerate(link(m, i)["s"], start=1) if v}
+    """Nonzero entries r -> s_i[r] of the motion subspace of joint i (do not modify)."""
+    return link(m, i)["s_nz"]
 
 
 def I_of(m, i) -> dict[tuple[int, int], float]:
-    """Nonzero entries (r, c) -> I_i[r, c] of body i's spatial inertia (body frame)."""
-    a = link(m, i)["I"]
-    return {rc: float(a[rc[0] - 1, rc[1] - 1]) for rc in _nz2(a)}
+    """Nonzero entries (r, c) -> I_i[r, c] of body i's spatial inertia, body frame (do not
+    modify)."""
+    return link(m, i)["I_nz"]

@@ -1,7 +1,7 @@
 """The AMPL ``problem`` statement made explicit: which objective, variables and constraints
 form the NLP. Variables not named are fixed at their current value (the seed, else 0);
 constraints not named are dropped. Then a linear presolve, as AMPL's: linear constraints of
-the problem (its own and the core's LINEAR_CONSTRAINTS) with one free variable become bounds
+the problem (its own and the core's PRESOLVE_CONSTRAINTS) with one free variable become bounds
 on it (a fixed value when the bounds meet), those with none are checked and dropped; this
 repeats until nothing changes. Every route to a solver then sees the same NLP, including
 Pyomo's legacy ``SolverFactory('ipopt')`` / ``pyomo solve``, whose NL writer skips presolve.
@@ -15,9 +15,11 @@ the statement when the instance is created, so every route (Python, ``pyomo solv
 """
 from __future__ import annotations
 
+from collections import defaultdict, deque
 from typing import Callable
 
 from pyomo.environ import BuildAction, Constraint, Objective, Var, value
+from pyomo.core.expr.visitor import identify_variables
 from pyomo.repn import generate_standard_repn
 
 from pyamplify.errors import ModelError
@@ -75,7 +77,7 @@ def apply_problem(m, objective: str, variables, constraints) -> None:
     for con in m.component_objects(Constraint, descend_into=False):
         keep = active.get(con.local_name, False)
         presolve = (con.local_name not in m.CORE_CONSTRAINTS
-                    or con.local_name in m.LINEAR_CONSTRAINTS)
+                    or con.local_name in m.PRESOLVE_CONSTRAINTS)
         for index, cd in con.items():
             if keep is False or not _kept(m, keep, index):
                 cd.deactivate()
@@ -85,20 +87,32 @@ def apply_problem(m, objective: str, variables, constraints) -> None:
 
 
 def linear_presolve(rows: list) -> None:
-    """Sweep the rows until no single-free-variable linear row is left (see module doc)."""
-    changed = True
-    while changed:
-        changed = False
-        for cd in rows:
-            if cd.active and _presolve_row(cd):
-                changed = True
+    """Presolve the rows until no single-free-variable linear row is left (see module doc).
+
+    Every row is read once; afterwards only the rows of a variable that was just fixed are
+    read again (fixing one can make a bilinear row such as q1 = q0 + h v0 linear).
+    """
+    rows_of: dict[int, list] = defaultdict(list)
+    for cd in rows:
+        for x in identify_variables(cd.body, include_fixed=False):
+            rows_of[id(x)].append(cd)
+    queue, queued = deque(rows), {id(cd) for cd in rows}
+    while queue:
+        cd = queue.popleft()
+        queued.discard(id(cd))
+        fixed = _presolve_row(cd) if cd.active else None
+        for other in rows_of.get(id(fixed), ()) if fixed is not None else ():
+            if other.active and id(other) not in queued:
+                queue.append(other)
+                queued.add(id(other))
 
 
-def _presolve_row(cd) -> bool:
-    """Presolve one row; True if it was removed (its variable got bounds or a value)."""
+def _presolve_row(cd):
+    """Presolve one row: drop it when its free variable got bounds or a value (or when it
+    has none left). Returns the variable it fixed, else None."""
     repn = generate_standard_repn(cd.body, compute_values=True, quadratic=False)
     if not repn.is_linear():
-        return False
+        return None
     free = [(x, a) for x, a in zip(repn.linear_vars, repn.linear_coefs) if a != 0]
     lo, hi = [None if b is None else value(b) - repn.constant for b in (cd.lower, cd.upper)]
     if not free:
@@ -108,9 +122,9 @@ def _presolve_row(cd) -> bool:
     elif len(free) == 1:
         _tighten(cd, *free[0], lo, hi)
     else:
-        return False
+        return None
     cd.deactivate()
-    return True
+    return free[0][0] if free and free[0][0].fixed else None
 
 
 def _tighten(cd, x, a: float, lo, hi) -> None:

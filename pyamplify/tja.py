@@ -360,14 +360,13 @@ TERMS = {
 
 
 def _phase_grid(m, owner):
-    return m.GRID[owner[0]]
+    return [k for k in m.GRID[owner[0]] if k in m.DYN_GRID]
 
 
 def _row_expression(m, name: str, terms_of) -> None:
     """Expression <name>[i, r, k] on the rows of CON_MGRID that are not identically zero."""
     idx = Set(dimen=3, ordered=True, initialize=lambda m: [
-        (i, r, k) for (i, r) in m.CON_MROWS if T.not_zero(terms_of(m, i, r, None))
-        for k in m.GRID[i]])
+        (i, r, k) for (i, r, k) in m.CON_MGRID if T.not_zero(terms_of(m, i, r, None))])
     setattr(m, f"{name.upper()}_IDX", idx)
     setattr(m, name, Expression(idx, rule=lambda m, i, r, k: T.total(terms_of(m, i, r, k))))
 
@@ -391,7 +390,7 @@ def declare(m) -> None:
     T.declare_quantity(m, "lever", "FRAME_PATH", AX, TERMS["lever"], owner_dim=2)
     T.declare_quantity(m, "Rhat", "CON_LOCAL", tuple(range(1, 7)), TERMS["Rhat"])
     m.EUL_IDX = Set(dimen=2, ordered=True, initialize=_eul_needed)
-    m.eul = Expression(m.EUL_IDX, m.GRID0, rule=lambda m, f, a, k: euler(m, f, a, k))
+    m.eul = Expression(m.EUL_IDX, m.DYN_GRID, rule=lambda m, f, a, k: euler(m, f, a, k))
     m.CON_JROWS = Set(dimen=2, ordered=True, initialize=lambda m: [
         (i, r) for i in m.PHASES for r in m.CON_J[i]])
     T.declare_quantity(m, "J", "CON_JROWS", lambda m: tuple(m.Q), TERMS["J"],

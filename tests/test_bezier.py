@@ -140,3 +140,23 @@ def test_declare_matches_pure_functions():
         t = value(i.bez_tau[l, s, k])
         assert abs(value(i.bez_y[l, s, r, d, k]) - bezier_expr(P, t, d)) <= 1e-12
         assert abs(value(i.bez_y[l, s, r, d, k]) - bernstein_deriv(P, t, d)) <= 1e-10
+
+
+def test_derivatives_above_the_degree_are_structural_zeros():
+    """A constant curve (one control point) has no derivative entries; bez_value gives 0."""
+    from pyamplify.bezier import bez_value
+    from pyamplify.errors import DataError
+
+    m = AbstractModel()
+    bezier.declare_grid(m)
+    m.GRID0 = Set(ordered=True, initialize=lambda m: list(m.BEZ_GRID))
+    bezier.declare(m)
+    i = m.create_instance(data={None: {
+        "BEZ_LBLS": {None: ["c"]}, "bez": {("c", "DER"): 2, ("c", "CP_ROW"): 2, ("c", "CP_COL"): 1},
+        "BEZ_SUBGRID": {"c": [1]}, "bez_subgrid": {("c", 1, "BEG"): 0, ("c", 1, "END"): 2},
+        "bez_ctls_seed": {("c", 1, 1, 0): 0.25}}})
+    assert {d for (_, _, _, d, _) in i.bez_y} == {0}
+    assert value(bez_value(i, "c", 1, 1, 0, 2)) == 0.25
+    assert bez_value(i, "c", 1, 1, 2, 2) == 0.0
+    with pytest.raises(DataError, match="DER"):
+        bez_value(i, "c", 1, 1, 3, 2)

@@ -128,10 +128,12 @@ def solve_pendulum(model, reference, N, integrators):
     inst = instantiate(model, pendulum_data(N, integrators))
     # the presolve has fixed every t (T0, TF, DEFSTEP, DEFTIME, COLTIME); seed q, v, a on the
     # reference so Newton starts in the right basin
+    # (variables the presolve fixed keep their values)
     for k in inst.GRID0:
         q, v = reference.sol(value(inst.t[k]))
-        inst.q[1, k].value, inst.v[1, k].value = q, v
-        inst.a[1, k].value = -G / LEN * math.sin(q)
+        for var, x in ((inst.q[1, k], q), (inst.v[1, k], v), (inst.a[1, k], -G / LEN * math.sin(q))):
+            if not var.fixed:
+                var.value = x
     res = SolverFactory("ipopt").solve(inst, solver_options=IPOPT_OPTIONS,
                                        raise_exception_on_nonoptimal_result=False)
     assert res.termination_condition.name == "convergenceCriteriaSatisfied"

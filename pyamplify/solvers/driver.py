@@ -307,8 +307,13 @@ def solver_option_dict(spec: SolverSpec, options: SolverOptions) -> dict[str, ob
 
 
 def _casadi_options(spec: SolverSpec, problem: NlProblem, plugin_opts: dict) -> dict:
-    """The full CasADi ``nlpsol`` options (CasADi's own timing table switched off)."""
-    opts: dict[str, object] = {"print_time": False, spec.plugin: plugin_opts}
+    """The full CasADi ``nlpsol`` options (CasADi's own timing table switched off).
+
+    ``expand`` turns the MX graph the .nl import builds into SX before the derivatives
+    are generated: for the 18-DOF Spot model evaluation is ~10x faster and the Hessian
+    graph is built ~4x faster than on MX.
+    """
+    opts: dict[str, object] = {"print_time": False, "expand": True, spec.plugin: plugin_opts}
     if spec.discrete:
         opts["discrete"] = list(problem.builder.discrete)
     return opts
