@@ -26,6 +26,7 @@ _EXPORTS = {
     "solve": "pyamplify.api",
     "dynamics": "pyamplify.api",
     "SolveResult": "pyamplify.api",
+    "robot_from_urdf": "pyamplify.urdf",
 }
 __all__ = sorted(_EXPORTS)
 

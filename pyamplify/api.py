@@ -214,11 +214,13 @@ def dynamics(data, q, v) -> tuple[np.ndarray, np.ndarray]:
     """M(q) and b(q, v) (SI units, joint order of the robot table) from the model Expressions.
 
     ``data``: a data file (.dat/.json, or an original Amplify .dat), a data dict, or robot
-    data with ``to_data()``; only nq, robot and spat_ag are used.
+    data with ``to_data()`` (e.g. pyamplify.robot_from_urdf); only nq, robot (without the
+    joint limits, which do not enter M and b) and spat_ag are used.
     """
     from pyamplify.core import amplify_model
 
     robot = _robot_data(data)
+    robot["robot"] = {k: x for k, x in robot["robot"].items() if k[1] not in ("Q_LB", "Q_UB")}
     inst = instantiate(amplify_model("dynamics"), normalise(robot | _SINGLE_POINT_GRID))
     q, v = np.asarray(q, float), np.asarray(v, float)
     n = len(inst.Q)
