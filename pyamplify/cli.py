@@ -1,4 +1,4 @@
-"""Command line: ``pyamplify run | import-amplify | ...``."""
+"""Command line: ``pyamplify run | import-amplify | urdf | ...``."""
 from __future__ import annotations
 
 import argparse
@@ -14,6 +14,28 @@ def _cmd_import_amplify(args: argparse.Namespace) -> int:
     for path in args.files:
         dat, js = import_amplify(path, args.output, args.name if len(args.files) == 1 else None)
         print(f"{path} -> {dat}, {js}")
+    return 0
+
+
+def _cmd_urdf(args: argparse.Namespace) -> int:
+    import warnings
+    from pathlib import Path
+
+    from pyamplify.errors import DataError
+    from pyamplify.urdf import robot_from_urdf
+
+    formats = {".dat": "to_dat", ".json": "to_json"}
+    suffix = Path(args.output).suffix
+    if suffix not in formats:
+        raise DataError(f"unknown output format {suffix!r}", file=args.output, field="-o",
+                        fix="name a .dat or .json output file")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        robot = robot_from_urdf(args.file, floating_base=args.floating_base)
+    for w in caught:
+        print(f"pyamplify: warning: {w.message}", file=sys.stderr)
+    out = getattr(robot, formats[suffix])(args.output)
+    print(f"{args.file} -> {out}: {robot.nq} joints ({', '.join(robot.joint_names)})")
     return 0
 
 
@@ -44,6 +66,12 @@ def _parser() -> argparse.ArgumentParser:
     imp.add_argument("-o", "--output", default="data", help="output folder (default: data)")
     imp.add_argument("--name", default=None, help="demo name for the outputs (one file only)")
     imp.set_defaults(func=_cmd_import_amplify)
+    urdf = sub.add_parser("urdf", help="convert a URDF robot into robot data (.dat or .json)")
+    urdf.add_argument("file", help="URDF file")
+    urdf.add_argument("-o", "--output", required=True, help="output data file (.dat or .json)")
+    urdf.add_argument("--floating-base", choices=["planar", "6dof"], default=None,
+                      help="put a floating-base joint chain in front of the root link")
+    urdf.set_defaults(func=_cmd_urdf)
     run = sub.add_parser("run", help="solve a demo (problems/DEMO.py on data/DEMO.dat)")
     run.add_argument("demo", nargs="?", help="demo name, e.g. acrobot")
     run.add_argument("--problem", help="problem file (default problems/DEMO.py)")

@@ -6,6 +6,7 @@ DEMOS: dict[str, tuple[str, str]] = {
     "cart_pole_force": ("cart_pole_force", "cart_pole_force"),
     "cart_pole_time": ("cart_pole_time", "cart_pole_time"),
     "moving_block": ("moving_block", "moving_block"),
+    "arm_reach": ("arm_reach", "arm_reach"),
 }
 
 # Objectives published by Amplify (benchmark.csv, Ipopt 3.12.13, default options).
