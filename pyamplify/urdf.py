@@ -48,7 +48,7 @@ import numpy as np
 
 from pyamplify.amplify_dat import DAT_INF, AmplData, Statement, write_pyomo_data
 from pyamplify.errors import DataError
-from pyamplify.spatial import skew
+from pyamplify.spatial import twist_pose
 from pyamplify.tree import ROBOT_COLS
 
 GRAVITY = (0.0, 0.0, 0.0, 0.0, 0.0, 9.81)
@@ -101,8 +101,9 @@ def pose_twist(rot: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, float]:
     theta = 2.0 * math.atan2(half_sin, quat[3])
     omega = _denoise(quat[:3] / half_sin)
     omega /= np.linalg.norm(omega)
-    w = skew(omega)
-    g = np.eye(3) * theta + (1 - math.cos(theta)) * w + (theta - math.sin(theta)) * w @ w
+    # p = G(theta) nu is linear in nu: G's columns from twist_pose itself, so that decoding
+    # repeats the very same floating-point G (small angles: nu ~ p / theta stays exact)
+    g = np.column_stack([twist_pose(np.concatenate([omega, e]), theta)[1] for e in np.eye(3)])
     return np.concatenate([omega, _denoise(np.linalg.solve(g, p))]), theta
 
 
@@ -116,8 +117,9 @@ def _twist_columns(prefix: str, transform: np.ndarray) -> dict[str, float]:
 # ------------------------------------------------------------------------ reading
 
 def _load(path: Path):
-    """The yourdfpy Robot of ``path``; unreadable files raise DataError."""
+    """(yourdfpy Robot, lxml root) of ``path``; unreadable files raise DataError."""
     import yourdfpy
+    from lxml import etree
 
     if not path.is_file():
         raise DataError("no such URDF file", file=str(path), fix="give the path of a .urdf file")
@@ -125,6 +127,7 @@ def _load(path: Path):
     level = quiet.level
     quiet.setLevel(logging.CRITICAL)
     try:
+        root = etree.parse(str(path)).getroot()
         urdf = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False,
                                   build_collision_scene_graph=False, load_collision_meshes=False)
     except Exception as err:  # lxml, yourdfpy and missing-attribute errors alike
@@ -133,19 +136,19 @@ def _load(path: Path):
                             "and joints") from None
     finally:
         quiet.setLevel(level)
-    return urdf.robot
+    if not urdf.robot.links:
+        raise DataError("the URDF defines no links", file=str(path), fix="add <link> elements")
+    return urdf.robot, root
 
 
-def _inertial_gaps(path: Path) -> dict[str, list[str]]:
+def _inertial_gaps(root) -> dict[str, list[str]]:
     """Per link, the <mass value>/<inertia i..> attributes its <inertial> lacks.
 
     yourdfpy fills missing inertia attributes with 1 (and a missing mass with 0), so the
-    XML is read again for what the file actually says.
+    XML itself is read for what the file actually says.
     """
-    from lxml import etree
-
     gaps = {}
-    for link in etree.parse(str(path)).getroot().iterfind("link"):
+    for link in root.iterfind("link"):
         inertial = link.find("inertial")
         if inertial is None:
             continue
@@ -181,9 +184,12 @@ def _check_joint(joint, file: str) -> None:
     if lim is None or lim.lower is None or lim.upper is None or lim.effort is None:
         raise DataError(f"a {joint.type} joint needs <limit lower upper effort>", file=file,
                         field=where, fix="add the <limit> attributes, or use a continuous joint")
-    if not lim.lower <= lim.upper or lim.effort < 0:
-        raise DataError(f"limit lower {lim.lower} > upper {lim.upper} or effort {lim.effort} < 0",
-                        file=file, field=where, fix="correct the <limit> element")
+    if not lim.lower <= lim.upper:
+        raise DataError(f"limit lower {lim.lower} > upper {lim.upper}", file=file, field=where,
+                        fix="swap or correct the <limit> bounds")
+    if lim.effort < 0:
+        raise DataError(f"negative effort limit {lim.effort}", file=file, field=where,
+                        fix="give <limit effort> >= 0 (N m or N)")
 
 
 def _link_tree(robot, file: str) -> tuple[nx.DiGraph, str]:
@@ -362,12 +368,11 @@ def _bodies(robot, g: nx.DiGraph, root: str, floating_base: str | None,
     return bodies, place
 
 
-def _attach_masses(robot, bodies: list[_Body], place: dict, path: Path) -> None:
+def _attach_masses(robot, bodies: list[_Body], place: dict, gaps: dict, file: str) -> None:
     """Each link's mass properties onto its body; links welded to the world are dropped."""
-    gaps = _inertial_gaps(path)
     for link in robot.links:
         body, pose = place[link.name]
-        part = _mass_part(link, pose, gaps, str(path)) if body else None
+        part = _mass_part(link, pose, gaps, file) if body else None
         if part is not None:
             bodies[body - 1].parts.append(part)
 
@@ -469,10 +474,10 @@ def robot_from_urdf(path: str | Path, floating_base: str | None = None) -> UrdfR
     """
     path = Path(path)
     file = str(path)
-    robot = _load(path)
+    robot, xml = _load(path)
     g, root = _link_tree(robot, file)
     bodies, place = _bodies(robot, g, root, floating_base, file)
-    _attach_masses(robot, bodies, place, path)
+    _attach_masses(robot, bodies, place, _inertial_gaps(xml), file)
     _warn_massless_leaves(bodies, file)
     rows = [{c: 0.0 for c in ROBOT_COLS} | {"Q_LB": -math.inf, "Q_UB": math.inf}
             | b.columns | _mass_columns(b.parts) for b in bodies]
