@@ -3,6 +3,7 @@
 Reads nothing; builds amplify_dat Statements that amplify_dat.write_pyomo_data writes as
 Pyomo .dat / JSON, next to a robot's statements (e.g. UrdfRobot.statements()).
 Provides:
+    TRAPEZOIDAL         the 2-stage trapezoidal rule (A, b, c)
     HERMITE_SIMPSON     the 3-stage Lobatto IIIA tableau (A, b, c), exact to the last bit
     one_phase(n_steps, solver, tableau)
                         GRID_MAX = n_steps, subphase 1.1 on [0, n_steps], one integrator
@@ -15,6 +16,7 @@ from __future__ import annotations
 
 from pyamplify.amplify_dat import Statement
 
+TRAPEZOIDAL = (((0.0, 0.0), (0.5, 0.5)), (0.5, 0.5), (0.0, 1.0))
 HERMITE_SIMPSON = (
     ((0.0, 0.0, 0.0), (5 / 24, 1 / 3, -1 / 24), (1 / 6, 2 / 3, 1 / 6)),
     (1 / 6, 2 / 3, 1 / 6),
