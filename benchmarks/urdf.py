@@ -106,7 +106,7 @@ def _robots(workdir: Path) -> dict[str, Path]:
 
 def _table(results: dict[str, list[dict]]) -> list[str]:
     lines = ["| robot | joints | grid points | NLP vars / eq / ineq | URDF read [s] | "
-             "data write [s] | instantiation [s] | NL write [s] |", "|---|---|---|---|---|---|---|---|"]
+             "data write [s] | instantiation [s] | NL write [s] |", "|---" * 8 + "|"]
     for label, runs in results.items():
         first = runs[0]
         times = [mean_sd([r[k] for r in runs]) for k in ("read_s", "data_s", "build_s", "write_s")]

@@ -81,6 +81,7 @@ def _quaternion(rot: np.ndarray) -> np.ndarray:
 
 
 def _denoise(a: np.ndarray) -> np.ndarray:
+    """A float copy of ``a`` with rounding noise (|x| < NOISE) set to 0."""
     a = np.array(a, dtype=float)
     a[np.abs(a) < NOISE] = 0.0
     return a
@@ -154,7 +155,8 @@ def _inertial_gaps(root) -> dict[str, list[str]]:
             continue
         mass, inertia = inertial.find("mass"), inertial.find("inertia")
         missing = ["mass value"] if mass is None or mass.get("value") is None else []
-        missing += [f"inertia {a}" for a in INERTIA_ATTRS if inertia is None or inertia.get(a) is None]
+        missing += [f"inertia {a}" for a in INERTIA_ATTRS
+                    if inertia is None or inertia.get(a) is None]
         if missing:
             gaps[link.get("name")] = missing
     return gaps
@@ -221,6 +223,7 @@ def _link_tree(robot, file: str) -> tuple[nx.DiGraph, str]:
 
 
 def _root(g: nx.DiGraph, file: str) -> str:
+    """The one link without a parent; several roots or a cycle raise DataError."""
     roots = [n for n in g if g.in_degree(n) == 0]
     if len(roots) > 1:
         raise DataError(f"{len(roots)} root links {roots}: the links form several trees",
@@ -347,6 +350,7 @@ def _joint_columns(joint, parent: int, to_parent_body: np.ndarray) -> dict[str, 
 
 
 def _effort(joint) -> float:
+    """<limit effort> (N m or N), inf without one (continuous joints)."""
     lim = joint.limit
     return math.inf if lim is None or lim.effort is None else float(lim.effort)
 
@@ -378,6 +382,7 @@ def _attach_masses(robot, bodies: list[_Body], place: dict, gaps: dict, file: st
 
 
 def _warn_massless_leaves(bodies: list[_Body], file: str) -> None:
+    """Warn for every leaf body without mass (its joint moves nothing with mass)."""
     parents = {b.parent for b in bodies}
     for i, b in enumerate(bodies, start=1):
         if i not in parents and sum(p.mass for p in b.parts) == 0:
@@ -443,6 +448,7 @@ class UrdfRobot:
         ]
 
     def _write(self, path: str | Path, fmt: str) -> Path:
+        """Write the statements() to ``path`` in ``fmt`` ('dat' or 'json')."""
         data = AmplData(self.source, self.statements())
         return write_pyomo_data(data, path, fmt, dat_header(f"pyamplify urdf {self.source.name}"))
 
@@ -456,7 +462,11 @@ class UrdfRobot:
 
 
 def example_robot(relative: str) -> Path:
-    """A URDF of the example-robot-data wheel (test extra), e.g. 'ur_description/urdf/ur5_robot.urdf'."""
+    """Path of a URDF in the example-robot-data wheel (test extra).
+
+    ``relative``: its path under the wheel's robots/ folder, e.g.
+    'ur_description/urdf/ur5_robot.urdf'.
+    """
     from importlib.metadata import PackageNotFoundError, distribution
 
     try:
