@@ -270,8 +270,8 @@ def test_cli_round_trip_dat_and_json(tmp_path, name, floating):
         np.testing.assert_array_equal(b_dat, b_json)
         np.testing.assert_array_equal(m_dat, m_obj)
         np.testing.assert_array_equal(b_dat, b_obj)
-    text = (tmp_path / "robot.dat").read_text()
-    assert ("1.0e999" in text) == (floating is not None)  # only the floating joints are unbounded
+    table = (tmp_path / "robot.dat").read_text().split("param robot")[1].split(";")[0]
+    assert ("1.0e999" in table) == (floating is not None)  # only floating joints are unbounded
     assert json.loads((tmp_path / "robot.json").read_text(), parse_constant=float)["nq"] == robot.nq
 
 
