@@ -12,6 +12,7 @@ import sys
 MODULES = [
     "optimtraj",
     "bipeds",
+    "urdf",
 ]
 
 

@@ -28,6 +28,7 @@ _EXPORTS = {
     "constraint_kinematics": "pyamplify.api",
     "PhaseKinematics": "pyamplify.api",
     "SolveResult": "pyamplify.api",
+    "robot_from_urdf": "pyamplify.urdf",
 }
 __all__ = sorted(_EXPORTS)
 

@@ -214,7 +214,10 @@ def _state_instance(data, q, v, fields: tuple[str, ...], grid: dict):
     """Instance of the core model on ``grid`` with q, v set at every grid point."""
     from pyamplify.core import amplify_model
 
-    inst = instantiate(amplify_model("state"), normalise(_robot_data(data, fields) | grid))
+    robot = _robot_data(data, fields)
+    # joint limits only bound q in a solve; random states may lie outside them
+    robot["robot"] = {k: x for k, x in robot["robot"].items() if k[1] not in ("Q_LB", "Q_UB")}
+    inst = instantiate(amplify_model("state"), normalise(robot | grid))
     q, v = np.asarray(q, float), np.asarray(v, float)
     n = len(inst.Q)
     if q.shape != (n,) or v.shape != (n,):
@@ -229,7 +232,8 @@ def dynamics(data, q, v) -> tuple[np.ndarray, np.ndarray]:
     """M(q) and b(q, v) (SI units, joint order of the robot table) from the model Expressions.
 
     ``data``: a data file (.dat/.json, or an original Amplify .dat), a data dict, or robot
-    data with ``to_data()``; only nq, robot and spat_ag are used.
+    data with ``to_data()`` (e.g. pyamplify.robot_from_urdf); only nq, robot (without the
+    joint limits, which do not enter M and b) and spat_ag are used.
     """
     from pyamplify.crba import M_entry
 

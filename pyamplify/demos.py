@@ -12,6 +12,7 @@ DEMOS: dict[str, tuple[str, str]] = {
     "spot_jump_col3": ("spot_jump", "spot_jump_col3"),
     "spot_jump_rk1": ("spot_jump", "spot_jump_rk1"),
     "spot_jump_rk4": ("spot_jump", "spot_jump_rk4"),
+    "arm_reach": ("arm_reach", "arm_reach"),
 }
 
 # Objectives published by Amplify (benchmark.csv, Ipopt 3.12.13, default options).
