@@ -6,6 +6,7 @@ DEMOS: dict[str, tuple[str, str]] = {
     "cart_pole_force": ("cart_pole_force", "cart_pole_force"),
     "cart_pole_time": ("cart_pole_time", "cart_pole_time"),
     "moving_block": ("moving_block", "moving_block"),
+    "kinematic_car": ("kinematic_car", "kinematic_car"),
 }
 
 # Objectives published by Amplify (benchmark.csv, Ipopt 3.12.13, default options).
@@ -14,4 +15,5 @@ PUBLISHED = {
     "cart_pole_force": 229.2912807061394,
     "cart_pole_time": 1.1459372561375376,
     "moving_block": 12.0558576371725,
+    "kinematic_car": 1.9589704802783663,
 }
