@@ -162,11 +162,14 @@ def _load_last_point(res) -> None:
 
 def solve(demo: str | None = None, *, problem: str | Path | None = None,
           data: DataSource | None = None, solver: str = "ipopt", options: dict | None = None,
-          tee: bool = False) -> SolveResult:
+          tee: bool = False, manager: str | None = None) -> SolveResult:
     """Build the problem on its data, solve it and return a SolveResult.
 
     ``solve('acrobot')`` uses problems/acrobot.py and data/acrobot.dat; ``problem=`` and
-    ``data=`` (a .dat/.json path or a data dict) override either.
+    ``data=`` (a .dat/.json path or a data dict) override either.  ``solver`` is a program
+    of the portfolio (``pyamplify solvers``); Ipopt runs through pyomo.contrib.solver, the
+    others through Pyomo's ASL interface.  ``manager='neos'`` sends the job through Pyomo's
+    NEOS client (needs NEOS_EMAIL; see pyamplify.neos_client); ``write_s`` is then None.
     """
     if demo is None and problem is None:
         raise AmplifyError("give a demo name or a problem file")
@@ -175,9 +178,12 @@ def solve(demo: str | None = None, *, problem: str | Path | None = None,
     model = load_problem(problem or default_problem)
     inst = instantiate(model, data if data is not None else default_data)
     build_s = time.perf_counter() - t0
-    if solver != "ipopt":
-        raise AmplifyError(f"solver {solver!r} is not available through pyamplify.solve yet")
-    out = _solve_v2(inst, dict(options or {}), tee)
+    if solver == "ipopt" and manager is None:
+        out = _solve_v2(inst, dict(options or {}), tee)
+    else:
+        from pyamplify.asl_route import solve_asl
+
+        out = solve_asl(inst, solver, dict(options or {}), tee, manager)
     total_s = time.perf_counter() - t0
     obj = next(inst.component_data_objects(Objective, active=True))
     n_vars, n_eq, n_ineq = out["sizes"]
@@ -185,7 +191,8 @@ def solve(demo: str | None = None, *, problem: str | Path | None = None,
     return SolveResult(
         demo=demo or Path(problem).stem, objective=objective, status=out["status"],
         iterations=out["iterations"], n_vars=n_vars, n_eq=n_eq, n_ineq=n_ineq, build_s=build_s,
-        write_s=out["write_s"], solve_s=total_s - build_s - out["write_s"], total_s=total_s,
+        write_s=out["write_s"], solve_s=total_s - build_s - (out["write_s"] or 0.0),
+        total_s=total_s,
         solver=solver, versions=out["versions"], max_violation=max_violation(inst),
         trajectory=trajectory(inst), instance=inst)
 

@@ -1,10 +1,11 @@
-"""The ``ipopt`` and ``bonmin`` programs: AMPL solver protocol on CasADi's bundled solvers.
+"""The AMPL-protocol solver programs (``ipopt``, ``bonmin``, the portfolio) on CasADi's solvers.
 
 ``ipopt stub[.nl] -AMPL [key=value ...]`` reads the ``.nl`` file Pyomo (or AMPL) wrote,
 solves it with the Ipopt 3.14 (MUMPS) shipped in the casadi wheel, prints Ipopt's own
 log on stdout and writes ``stub.sol`` with the multipliers in AMPL's sign convention
 and the ``solve_result_num`` that the AMPL build of Ipopt reports.  ``bonmin`` does the
-same for mixed-integer models.  Options: see :mod:`pyamplify.solvers.options`.
+same for mixed-integer models; :mod:`pyamplify.solvers.portfolio` adds the other CasADi
+solvers through the same machinery.  Options: see :mod:`pyamplify.solvers.options`.
 
 Exit status: 0 the solver ran (whatever its outcome; the outcome is in the ``.sol``
 file), 1 the ``.nl`` file is missing, unreadable or uses an unsupported feature,
@@ -20,7 +21,7 @@ import sys
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterator
+from typing import Callable, Iterator
 
 import importlib.metadata
 import importlib.util
@@ -68,16 +69,25 @@ class DriverError(Exception):
 
 @dataclass(frozen=True)
 class SolverSpec:
-    """What differs between the ``ipopt`` and ``bonmin`` programs."""
+    """What differs between the solver programs (``ipopt``, ``bonmin`` and the portfolio).
+
+    ``sol`` turns (problem, CasADi result, CasADi stats) into the ``.sol`` contents;
+    ``version`` gives the ``-v`` line; ``nested_options`` says whether the solver's own
+    options go in ``opts[plugin]`` (the wrapped solvers) or at the top level (CasADi's own
+    methods); ``defaults`` are CasADi options set before the user's; ``infeasible_status``
+    is the ``return_status`` reported for inconsistent bounds.
+    """
 
     name: str
     plugin: str
     discrete: bool
     option_prefix: str
-
-
-IPOPT = SolverSpec(name="ipopt", plugin="ipopt", discrete=False, option_prefix="")
-BONMIN = SolverSpec(name="bonmin", plugin="bonmin", discrete=True, option_prefix="bonmin.")
+    sol: Callable[["NlProblem", dict, dict], SolFile]
+    version: Callable[[], str]
+    docs: str
+    infeasible_status: str
+    nested_options: bool = True
+    defaults: dict = field(default_factory=dict)
 
 # --------------------------------------------------------------------------- .nl files
 # CasADi's reader stops at "#" comments (Pyomo writes them with symbolic labels) and at
@@ -199,6 +209,9 @@ def _unsupported_message(reason: str, text: str) -> str:
 def _casadi_reason(err: RuntimeError) -> str:
     """The CasADi message without its ``.../file.cpp:123:`` location prefixes."""
     text = re.sub(r"\S*\.[ch]pp:\d+:\s*", "", str(err)).strip()
+    unknown = re.search(r"^Unknown option: \S+", text, re.MULTILINE)
+    if unknown:  # CasADi's own methods follow it with a list of similar options
+        return unknown.group(0)
     return text.rstrip(".").splitlines()[-1].strip().rstrip(".")
 
 
@@ -245,23 +258,28 @@ def ipopt_version() -> str:
     return "unknown"
 
 
-def bonmin_library_version() -> str:
-    """The version suffix of the bundled ``libbonmin`` shared library (e.g. ``4.8.9``)."""
-    for lib in _casadi_libraries("*bonmin*"):
+def library_version(name: str) -> str:
+    """The version suffix of a bundled ``lib<name>.so.X.Y.Z`` (e.g. ``4.8.9``), or ``unknown``."""
+    for lib in _casadi_libraries(f"lib{name}.so.*"):
         found = re.search(r"(\d+\.\d+\.\d+)$", lib.name)
         if found:
             return found.group(1)
     return "unknown"
 
 
-def version_line(spec: SolverSpec) -> str:
-    """The one-line answer to ``-v``/``--version`` (``<name> <version> ...``)."""
-    ipopt = ipopt_version()
-    if spec is IPOPT:
-        return (f"Ipopt {ipopt} (CasADi {importlib.metadata.version('casadi')} bundle, linear solver MUMPS), "
-                "AMPL driver pyamplify")
-    return (f"bonmin (CasADi {importlib.metadata.version('casadi')} bundle, libbonmin {bonmin_library_version()}, "
-            f"Ipopt {ipopt}), AMPL driver pyamplify")
+def casadi_version() -> str:
+    """The version of the installed casadi wheel."""
+    return importlib.metadata.version("casadi")
+
+
+def _ipopt_version_line() -> str:
+    return (f"Ipopt {ipopt_version()} (CasADi {casadi_version()} bundle, linear solver MUMPS), "
+            "AMPL driver pyamplify")
+
+
+def _bonmin_version_line() -> str:
+    return (f"bonmin (CasADi {casadi_version()} bundle, libbonmin {library_version('bonmin')}, "
+            f"Ipopt {ipopt_version()}), AMPL driver pyamplify")
 
 
 # --------------------------------------------------------------------------- solving
@@ -306,11 +324,15 @@ def solver_option_dict(spec: SolverSpec, options: SolverOptions) -> dict[str, ob
     return result
 
 
-def _casadi_options(spec: SolverSpec, problem: NlProblem, plugin_opts: dict) -> dict:
+def _nlpsol_options(spec: SolverSpec, plugin_opts: dict, discrete: list[bool]) -> dict:
     """The full CasADi ``nlpsol`` options (CasADi's own timing table switched off)."""
-    opts: dict[str, object] = {"print_time": False, spec.plugin: plugin_opts}
+    opts: dict[str, object] = {"print_time": False, **spec.defaults}
+    if spec.nested_options:
+        opts[spec.plugin] = plugin_opts
+    else:
+        opts.update(plugin_opts)
     if spec.discrete:
-        opts["discrete"] = list(problem.builder.discrete)
+        opts["discrete"] = discrete
     return opts
 
 
@@ -320,7 +342,8 @@ def _run_casadi(spec: SolverSpec, problem: NlProblem, plugin_opts: dict) -> tupl
     import casadi
 
     nlp = {"x": casadi.vertcat(*b.x), "f": b.f, "g": casadi.vertcat(*b.g)}
-    solver = casadi.nlpsol("solver", spec.plugin, nlp, _casadi_options(spec, problem, plugin_opts))
+    opts = _nlpsol_options(spec, plugin_opts, list(b.discrete))
+    solver = casadi.nlpsol("solver", spec.plugin, nlp, opts)
     result = solver(x0=b.x_init, lbx=b.x_lb, ubx=b.x_ub, lbg=b.g_lb, ubg=b.g_ub,
                     lam_g0=b.lambda_init)
     return result, solver.stats()
@@ -331,9 +354,7 @@ def _option_rejected(spec: SolverSpec, name: str, value: object) -> bool:
     import casadi
 
     x = casadi.MX.sym("x")
-    opts = {"print_time": False, spec.plugin: {name: value}}
-    if spec.discrete:
-        opts["discrete"] = [False]
+    opts = _nlpsol_options(spec, {name: value}, [False])
     try:
         with _silenced_output():
             casadi.nlpsol("probe", spec.plugin, {"x": x, "f": x ** 2}, opts)(x0=0)
@@ -345,7 +366,7 @@ def _option_rejected(spec: SolverSpec, name: str, value: object) -> bool:
 def _option_error(spec: SolverSpec, options: SolverOptions, plugin_opts: dict,
                   reason: str) -> DriverError:
     """Name the rejected option (asking the solver one option at a time if needed)."""
-    named = re.search(r"No such \w+ option: (\S+)", reason)
+    named = re.search(r"(?:No such \w+ option|Unknown option): (\S+)", reason)
     bad = named.group(1) if named else next(
         (n for n, v in plugin_opts.items() if _option_rejected(spec, n, v)), None)
     if bad is None:
@@ -359,7 +380,8 @@ def _option_error(spec: SolverSpec, options: SolverOptions, plugin_opts: dict,
 
 def _is_option_failure(reason: str) -> bool:
     """Whether a CasADi error message is about options rather than the problem."""
-    return bool(re.search(r"No such \w+ option|Invalid options|type mismatch", reason))
+    return bool(re.search(r"No such \w+ option|Unknown option|Invalid options|type mismatch",
+                          reason))
 
 
 def solve(spec: SolverSpec, problem: NlProblem, options: SolverOptions) -> tuple[dict, dict]:
@@ -383,8 +405,8 @@ def _inconsistent_bounds(spec: SolverSpec, problem: NlProblem,
     print(f"\nEXIT: Problem has inconsistent variable bounds or constraint sides ({reason}).")
     result = {"x": problem.builder.x_init, "lam_g": [0.0] * problem.n_con,
               "lam_x": [0.0] * problem.n_var, "f": math.nan}
-    status = "INFEASIBLE" if spec.discrete else "Infeasible_Problem_Detected"
-    return result, {"return_status": status}
+    return result, {"return_status": spec.infeasible_status, "iter_count": 0,
+                    "unified_return_status": "SOLVER_RET_INFEASIBLE"}
 
 
 # --------------------------------------------------------------------------- .sol
@@ -434,8 +456,7 @@ USAGE = "usage: {name} stub[.nl] [-AMPL] [key=value ...] | -v | --version | -="
 
 def _options_help(spec: SolverSpec) -> str:
     """Short text for ``-=``: where the options are documented and how to pass them."""
-    docs = ("https://coin-or.github.io/Ipopt/OPTIONS.html" if spec is IPOPT
-            else "https://coin-or.github.io/Bonmin/option_table.html")
+    docs = spec.docs
     return (f"{spec.name} accepts the solver's own options as key=value words, in the "
             f"{spec.name}_options environment variable, or in {spec.name}.opt "
             f"(one 'name value' per line; option_file_name=FILE picks another file).\n"
@@ -501,7 +522,7 @@ def _solve_stub(spec: SolverSpec, inv: Invocation) -> None:
         raise DriverError(str(err), EXIT_NL) from None
     _announce(spec, problem, options)
     result, stats = solve(spec, problem, options)
-    sol = (bonmin_sol if spec.discrete else ipopt_sol)(problem, result, stats)
+    sol = spec.sol(problem, result, stats)
     print(f"\n{sol.message}\n", flush=True)
     if _wants_sol(inv, options):
         write_sol(sol_path, sol)
@@ -524,7 +545,7 @@ def run(spec: SolverSpec, args: list[str]) -> int:
     try:
         inv = parse_command_line(args)
         if inv.action == "version":
-            print(version_line(spec))
+            print(spec.version())
         elif inv.action == "options":
             print(_options_help(spec))
         elif inv.action == "help":
@@ -537,6 +558,15 @@ def run(spec: SolverSpec, args: list[str]) -> int:
         print(f"{spec.name}: error: {message}", file=sys.stderr)
         return err.code
     return EXIT_OK
+
+
+IPOPT = SolverSpec(name="ipopt", plugin="ipopt", discrete=False, option_prefix="", sol=ipopt_sol,
+                   version=_ipopt_version_line, docs="https://coin-or.github.io/Ipopt/OPTIONS.html",
+                   infeasible_status="Infeasible_Problem_Detected")
+BONMIN = SolverSpec(name="bonmin", plugin="bonmin", discrete=True, option_prefix="bonmin.",
+                    sol=bonmin_sol, version=_bonmin_version_line,
+                    docs="https://coin-or.github.io/Bonmin/option_table.html",
+                    infeasible_status="INFEASIBLE")
 
 
 def ipopt_main(argv: list[str] | None = None) -> int:
