@@ -6,10 +6,12 @@
     M, b = pyamplify.dynamics(data, q, v)  # mass matrix and bias from the model's Expressions
 
 Names are imported on first use, so the solver programs (pyamplify.solvers) start without
-loading Pyomo.
+loading Pyomo.  With PYAMPLIFY_NEOS_URL set, importing pyamplify (as every problem file does)
+points Pyomo's NEOS client there, so `pyomo solve --solver-manager=neos` reaches that server.
 """
 from __future__ import annotations
 
+import os
 from importlib import import_module
 
 __version__ = "0.1.0"
@@ -34,3 +36,7 @@ def __getattr__(name: str):
     if name in _EXPORTS:
         return getattr(import_module(_EXPORTS[name]), name)
     raise AttributeError(f"module 'pyamplify' has no attribute {name!r}")
+
+
+if os.environ.get("PYAMPLIFY_NEOS_URL"):
+    import_module("pyamplify.neos_client").configure()

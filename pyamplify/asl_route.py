@@ -10,29 +10,14 @@ there (the portfolio programs do; Ipopt's message, as in its AMPL build, does no
 """
 from __future__ import annotations
 
-import contextlib
 import logging
 import re
-import tempfile
-from pathlib import Path
-from typing import Iterator
+import shutil
 
 from pyamplify.errors import AmplifyError
 
 _ITERATIONS = re.compile(r"(\d+) iterations")
 _VERSION = re.compile(r"^[^:]*?(\d+\.\d+(?:\.\d+)?)[^:]*:")
-
-
-@contextlib.contextmanager
-def _pyomo_tempdir(path: str) -> Iterator[None]:
-    """Let Pyomo write its .nl/.sol files into ``path`` for the block."""
-    from pyomo.common.tempfiles import TempfileManager
-
-    previous, TempfileManager.tempdir = TempfileManager.tempdir, path
-    try:
-        yield
-    finally:
-        TempfileManager.tempdir = previous
 
 
 class _Collect(logging.Handler):
@@ -57,12 +42,11 @@ def _local(inst, solver: str, options: dict, tee: bool):
         raise AmplifyError(f"solver {solver!r} is not one of the local solvers "
                            f"{sorted(SOLVERS)} (`pyamplify solvers` lists them)")
     ensure_solvers_on_path()
-    opt = SolverFactory(solver)
-    if not opt.available(exception_flag=False):
+    if shutil.which(solver) is None:
         raise AmplifyError(f"the solver program {solver!r} is not on PATH "
                            "(fix: reinstall pyamplify, e.g. pip install -e .)")
-    return opt.solve(inst, tee=tee, load_solutions=False, keepfiles=True, options=options,
-                     symbolic_solver_labels=False)
+    return SolverFactory(solver).solve(inst, tee=tee, load_solutions=False, options=options,
+                                       symbolic_solver_labels=False)
 
 
 def _neos(inst, solver: str, options: dict, tee: bool):
@@ -81,30 +65,41 @@ def _neos(inst, solver: str, options: dict, tee: bool):
     collect = _Collect()
     log = logging.getLogger("pyomo.neos")
     log.addHandler(collect)
+    log.propagate = False  # the failure is raised below with the server's words
     try:
         return manager.solve(inst, opt=solver, options=options, tee=tee, load_solutions=False,
-                             keepfiles=True, symbolic_solver_labels=False)
+                             symbolic_solver_labels=False)
     except (ActionManagerError, RuntimeError) as err:
-        said = "; ".join(collect.lines[-5:]) or "no message"
+        said = "; ".join([ln for ln in collect.lines if ln.startswith("Error")][:3]
+                         or collect.lines[-3:]) or "no message"
         raise AmplifyError(f"NEOS ({server_address()}) job with solver {solver!r} failed: "
                            f"{' '.join(str(err).split())} (server: {said})") from None
     finally:
         log.removeHandler(collect)
+        log.propagate = True
+
+
+def _sizes(inst, results) -> tuple[int, int, int]:
+    """(variables, equalities, inequalities) of the NLP sent: the variable count of the
+    ``.sol`` header, the constraints counted on the instance (all active ones are written)."""
+    from pyomo.environ import Constraint
+
+    rows = [c.equality for c in inst.component_data_objects(Constraint, active=True)]
+    return results.problem[0].number_of_variables, sum(rows), len(rows) - sum(rows)
 
 
 def solve_asl(inst, solver: str, options: dict, tee: bool, manager: str | None) -> dict:
     """Solve ``inst``; load the returned point (if any) and return the route's figures."""
-    from pyamplify.api import _nl_sizes, _versions
+    from pyamplify.api import _versions
     from pyamplify.solvers.portfolio import version_number
 
     if manager not in (None, "neos"):
         raise AmplifyError(f"unknown solver manager {manager!r} (fix: manager='neos' or None)")
-    with tempfile.TemporaryDirectory(prefix="pyamplify-") as tmp, _pyomo_tempdir(tmp):
-        results = (_local if manager is None else _neos)(inst, solver, options, tee)
-        sizes = _nl_sizes(Path(tmp))
+    results = (_local if manager is None else _neos)(inst, solver, options, tee)
+    sizes = _sizes(inst, results)
     if len(results.solution) > 0:
         inst.solutions.load_from(results)
-    message = str(results.solver.message or "")
+    message = str(results.solver.message or "").replace("\\x3a", ":")  # Pyomo escapes ':'
     iterations = _ITERATIONS.search(message)
     version = _VERSION.match(message)
     versions = _versions(None) | {solver: version.group(1) if version else (
