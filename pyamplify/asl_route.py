@@ -70,7 +70,7 @@ def _neos(inst, solver: str, options: dict, tee: bool):
         return manager.solve(inst, opt=solver, options=options, tee=tee, load_solutions=False,
                              symbolic_solver_labels=False)
     except (ActionManagerError, RuntimeError) as err:
-        said = "; ".join([ln for ln in collect.lines if ln.startswith("Error")][:3]
+        said = "; ".join([ln for ln in collect.lines if ln.startswith("Error: ")][:3]
                          or collect.lines[-3:]) or "no message"
         raise AmplifyError(f"NEOS ({server_address()}) job with solver {solver!r} failed: "
                            f"{' '.join(str(err).split())} (server: {said})") from None

@@ -172,6 +172,24 @@ def clean_nl_text(text: str) -> tuple[str, list[str]]:
     return "\n".join(kept) + "\n", skipped
 
 
+#: First characters of the lines after the 10-line header: segment keys, expression nodes
+#: and numbers.  CasADi's reader can loop on other text, so it is refused before reading.
+_BODY_START = set("CFGJLOSVbdkrx" "fhlnosv" "0123456789+-.")
+_HEADER_LINE = re.compile(r"[0-9\s.eE+-]*")
+
+
+def _structure_error(text: str) -> str | None:
+    """Why ``text`` (comments removed) is not laid out as an .nl file, or None."""
+    lines = text.splitlines()
+    for number, line in enumerate(lines[1:10], start=2):
+        if not _HEADER_LINE.fullmatch(line):
+            return f"line {number} of the header is not a list of numbers: {line[:40]!r}"
+    for number, line in enumerate(lines[10:], start=11):
+        if line.strip() and line.lstrip()[0] not in _BODY_START:
+            return f"line {number} is not part of an .nl file: {line[:40]!r}"
+    return None
+
+
 def _header_counts(text: str) -> tuple[int, int]:
     """Numbers of variables and constraints from header line 2."""
     fields = text.splitlines()[1].split()
@@ -224,6 +242,9 @@ def read_nl(path: Path) -> NlProblem:
     if not raw.startswith("g") or raw.count("\n") < 10:
         raise NlReadError(f"{path} is not a text-format .nl file (binary .nl is not supported)")
     text, skipped = clean_nl_text(raw)
+    broken = _structure_error(text)
+    if broken:
+        raise NlReadError(f"{path}: {broken}; the file may be truncated or corrupt")
     import casadi  # imported here: `ipopt -v` must not pay for it
 
     builder = casadi.NlpBuilder()
