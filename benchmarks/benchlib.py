@@ -63,13 +63,13 @@ def _failure(proc: subprocess.CompletedProcess) -> str:
     return f"exit {proc.returncode}: {lines[-1] if lines else 'no output'}"
 
 
-def run_demo(demo: str, timeout_s: float = 600.0) -> Run:
+def run_demo(demo: str, timeout_s: float = 600.0, extra: tuple[str, ...] = ()) -> Run:
     """Solve ``demo`` in a fresh ``python -m pyamplify.cli run DEMO --json --tee`` process.
 
     ``--tee`` streams the Ipopt log so that Ipopt's own "Total seconds in IPOPT" can be read;
-    the JSON record stays the last stdout line.
+    the JSON record stays the last stdout line.  ``extra``: more ``pyamplify run`` arguments.
     """
-    cmd = [sys.executable, "-m", "pyamplify.cli", "run", demo, "--json", "--tee"]
+    cmd = [sys.executable, "-m", "pyamplify.cli", "run", demo, "--json", "--tee", *extra]
     t0 = time.perf_counter()
     try:
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)

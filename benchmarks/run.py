@@ -11,6 +11,7 @@ import sys
 
 MODULES = [
     "optimtraj",
+    "solvers",
 ]
 
 
