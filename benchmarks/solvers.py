@@ -53,7 +53,7 @@ def _row(name: str, runs: DemoRuns) -> str:
              "n/a" if objective is None else f"{objective:.10g}",
              "n/a" if diff is None else f"{diff:.1e}",
              str(first["iterations"] if first["iterations"] is not None else "n/a"),
-             f"{first['max_violation']:.1e}" if first["max_violation"] is not None else "n/a",
+             "n/a" if objective is None else f"{first['max_violation']:.1e}",
              mean_sd([r["total_s"] for r in records])]
     return "| " + " | ".join(cells) + " |"
 
@@ -101,7 +101,8 @@ def _report(rows: dict[str, DemoRuns], repeats: int) -> str:
              "from the data file's seed (everything 0). Wall time = the whole "
              "`pyamplify.solve()` call (build, NL write, solver subprocess). Objective, "
              "iterations and violation are those of the first run; difference = relative to "
-             f"Amplify's Ipopt objective {PUBLISHED[DEMO]!r}.", "",
+             f"Amplify's Ipopt objective {PUBLISHED[DEMO]!r}. A solver failure (AMPL code "
+             "5xx, Pyomo's internalSolverError) returns no point: objective n/a.", "",
              "| solver | version | status | objective | difference | iterations | "
              "max violation | wall time [s] |", "|---|---|---|---|---|---|---|---|"]
     lines += [_row(name, runs) for name, runs in rows.items()]

@@ -187,7 +187,7 @@ def solve(demo: str | None = None, *, problem: str | Path | None = None,
     total_s = time.perf_counter() - t0
     obj = next(inst.component_data_objects(Objective, active=True))
     n_vars, n_eq, n_ineq = out["sizes"]
-    objective = value(obj, exception=False)
+    objective = value(obj, exception=False) if out.get("loaded", True) else None
     return SolveResult(
         demo=demo or Path(problem).stem, objective=objective, status=out["status"],
         iterations=out["iterations"], n_vars=n_vars, n_eq=n_eq, n_ineq=n_ineq, build_s=build_s,

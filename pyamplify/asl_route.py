@@ -4,7 +4,7 @@ Input: a built instance, a solver name, options, ``tee`` and ``manager`` (``None
 local AMPL-protocol program of that name, see :mod:`pyamplify.solvers.portfolio`;
 ``"neos"``: Pyomo's NEOS solver manager, unchanged, see :mod:`pyamplify.neos_client`).
 Output: the dict ``pyamplify.api.solve`` builds its SolveResult from (status, iterations,
-write_s, sizes, versions).  The status is the termination condition Pyomo reads from the
+write_s, sizes, versions, loaded: whether a point came back).  The status is the termination condition Pyomo reads from the
 ``.sol`` file; iterations are read from the ``.sol`` message when the solver wrote them
 there (the portfolio programs do; Ipopt's message, as in its AMPL build, does not).
 """
@@ -97,7 +97,8 @@ def solve_asl(inst, solver: str, options: dict, tee: bool, manager: str | None) 
         raise AmplifyError(f"unknown solver manager {manager!r} (fix: manager='neos' or None)")
     results = (_local if manager is None else _neos)(inst, solver, options, tee)
     sizes = _sizes(inst, results)
-    if len(results.solution) > 0:
+    loaded = len(results.solution) > 0  # Pyomo reads no point for a solver failure (5xx)
+    if loaded:
         inst.solutions.load_from(results)
     message = str(results.solver.message or "").replace("\\x3a", ":")  # Pyomo escapes ':'
     iterations = _ITERATIONS.search(message)
@@ -106,4 +107,4 @@ def solve_asl(inst, solver: str, options: dict, tee: bool, manager: str | None) 
         version_number(solver) if manager is None else "unknown")}
     return {"status": str(results.solver.termination_condition),
             "iterations": int(iterations.group(1)) if iterations else None,
-            "write_s": None, "sizes": sizes, "versions": versions}
+            "write_s": None, "sizes": sizes, "versions": versions, "loaded": loaded}
