@@ -70,13 +70,14 @@ def _plots(result) -> None:
     x, y, heading, t = traj["q"][0], traj["q"][1], traj["q"][2], traj["t"]
     fig, ax = plt.subplots(figsize=(5, 5))
     ax.plot(x, y, "-", color="tab:blue", label="axle midpoint")
-    ax.quiver(x, y, np.cos(heading), np.sin(heading), color="tab:orange", scale=18, width=0.006,
-              label="heading")
+    arrow = 0.08  # heading arrows of 8 cm, in data units
+    ax.quiver(x, y, arrow * np.cos(heading), arrow * np.sin(heading), angles="xy",
+              scale_units="xy", scale=1, color="tab:orange", width=0.005, label="heading")
     ax.plot(x[0], y[0], "o", ms=14, mfc="none", color="tab:red", label="start")
     ax.plot(x[-1], y[-1], "o", ms=14, mfc="none", color="tab:green", label="goal")
-    ax.set(xlabel="x [m]", ylabel="y [m]", aspect="equal",
-           title=f"kinematic car, t_f = {result.objective:.6f} s (Ipopt)")
-    ax.legend(loc="best", fontsize=8)
+    ax.set(xlabel="x [m]", ylabel="y [m]", aspect="equal", xlim=(-0.45, 0.55),
+           ylim=(-0.95, 0.15), title=f"kinematic car, t_f = {result.objective:.6f} s (Ipopt)")
+    ax.legend(loc="lower right", fontsize=8)
     fig.tight_layout()
     fig.savefig(PATH_PNG, dpi=120)
     fig, ax = plt.subplots(figsize=(6, 3.2))
