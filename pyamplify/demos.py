@@ -13,6 +13,7 @@ DEMOS: dict[str, tuple[str, str]] = {
     "spot_jump_rk1": ("spot_jump", "spot_jump_rk1"),
     "spot_jump_rk4": ("spot_jump", "spot_jump_rk4"),
     "arm_reach": ("arm_reach", "arm_reach"),
+    "kinematic_car": ("kinematic_car", "kinematic_car"),
 }
 
 # Objectives published by Amplify (benchmark.csv, Ipopt 3.12.13, default options).
@@ -24,4 +25,5 @@ PUBLISHED = {
     "five_link": 260.4300852955142,
     "five_link_phc": 443.14228437220777,
     "biped_hzd": 5.730000208385529,
+    "kinematic_car": 1.9589704802783663,
 }
