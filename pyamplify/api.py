@@ -86,6 +86,13 @@ def demo_files(demo: str) -> tuple[Path, Path]:
     return PROBLEMS / f"{problem}.py", DATA / f"{data}.dat"
 
 
+def demo_solver(demo: str | None) -> str:
+    """The solver a demo is run with when none is given (ipopt unless DEMO_SOLVERS says)."""
+    from pyamplify.demos import DEMO_SOLVERS
+
+    return DEMO_SOLVERS.get(demo, "ipopt")
+
+
 def _nl_sizes(workdir: Path) -> tuple[int, int, int]:
     """(variables, equalities, inequalities) from the header of the NL file Pyomo wrote."""
     nl = next(workdir.glob("*.nl"))
@@ -149,6 +156,34 @@ def _solve_v2(inst, options: dict, tee: bool):
             "sizes": sizes, "versions": _versions(res.solver_version)}
 
 
+def problem_sizes(inst) -> tuple[int, int, int]:
+    """(variables, equalities, inequalities) of the active problem, as the NL writer counts."""
+    from pyomo.core.expr.visitor import identify_variables
+
+    rows = list(inst.component_data_objects(Constraint, active=True))
+    exprs = [cd.body for cd in rows] + [o.expr for o in inst.component_data_objects(
+        Objective, active=True)]
+    free = {id(x) for e in exprs for x in identify_variables(e, include_fixed=False)}
+    n_eq = sum(1 for cd in rows if cd.equality)
+    return len(free), n_eq, len(rows) - n_eq
+
+
+def _solve_bonmin(inst, options: dict, tee: bool):
+    """Bonmin (mixed-integer) through Pyomo's ASL interface, the route of ``pyomo solve``."""
+    from pyomo.environ import SolverFactory
+
+    from pyamplify.solvers.driver import BONMIN, version_line
+    from pyamplify.solvers.path import ensure_solvers_on_path
+
+    ensure_solvers_on_path()
+    res = SolverFactory("bonmin").solve(inst, tee=tee, options=options, load_solutions=False)
+    if len(res.solution):
+        inst.solutions.load_from(res)
+    return {"status": str(res.solver.termination_condition), "iterations": None,
+            "write_s": None, "sizes": problem_sizes(inst),
+            "versions": _versions(None) | {"bonmin": version_line(BONMIN)}}
+
+
 def _load_last_point(res) -> None:
     """Load the solver's final point, optimal or not (an iteration limit keeps its iterate).
 
@@ -161,12 +196,13 @@ def _load_last_point(res) -> None:
 
 
 def solve(demo: str | None = None, *, problem: str | Path | None = None,
-          data: DataSource | None = None, solver: str = "ipopt", options: dict | None = None,
+          data: DataSource | None = None, solver: str | None = None, options: dict | None = None,
           tee: bool = False) -> SolveResult:
     """Build the problem on its data, solve it and return a SolveResult.
 
     ``solve('acrobot')`` uses problems/acrobot.py and data/acrobot.dat; ``problem=`` and
-    ``data=`` (a .dat/.json path or a data dict) override either.
+    ``data=`` (a .dat/.json path or a data dict) override either. ``solver=None`` picks the
+    demo's solver (``pyamplify.demos.DEMO_SOLVERS``, else ipopt).
     """
     if demo is None and problem is None:
         raise AmplifyError("give a demo name or a problem file")
@@ -175,9 +211,12 @@ def solve(demo: str | None = None, *, problem: str | Path | None = None,
     model = load_problem(problem or default_problem)
     inst = instantiate(model, data if data is not None else default_data)
     build_s = time.perf_counter() - t0
-    if solver != "ipopt":
-        raise AmplifyError(f"solver {solver!r} is not available through pyamplify.solve yet")
-    out = _solve_v2(inst, dict(options or {}), tee)
+    solver = solver or demo_solver(demo)
+    routes = {"ipopt": _solve_v2, "bonmin": _solve_bonmin}
+    if solver not in routes:
+        raise AmplifyError(f"solver {solver!r} is not available through pyamplify.solve yet "
+                           f"(use one of {sorted(routes)})")
+    out = routes[solver](inst, dict(options or {}), tee)
     total_s = time.perf_counter() - t0
     obj = next(inst.component_data_objects(Objective, active=True))
     n_vars, n_eq, n_ineq = out["sizes"]
@@ -185,7 +224,7 @@ def solve(demo: str | None = None, *, problem: str | Path | None = None,
     return SolveResult(
         demo=demo or Path(problem).stem, objective=objective, status=out["status"],
         iterations=out["iterations"], n_vars=n_vars, n_eq=n_eq, n_ineq=n_ineq, build_s=build_s,
-        write_s=out["write_s"], solve_s=total_s - build_s - out["write_s"], total_s=total_s,
+        write_s=out["write_s"], solve_s=total_s - build_s - (out["write_s"] or 0), total_s=total_s,
         solver=solver, versions=out["versions"], max_violation=max_violation(inst),
         trajectory=trajectory(inst), instance=inst)
 

@@ -48,7 +48,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("demo", nargs="?", help="demo name, e.g. acrobot")
     run.add_argument("--problem", help="problem file (default problems/DEMO.py)")
     run.add_argument("--data", help="data file (default data/DEMO.dat)")
-    run.add_argument("--solver", default="ipopt")
+    run.add_argument("--solver", default=None,
+                     help="ipopt or bonmin (default: the demo's solver, else ipopt)")
     run.add_argument("-o", "--option", action="append", default=[], metavar="KEY=VALUE",
                      help="solver option, repeatable (e.g. -o max_iter=50)")
     run.add_argument("--tee", action="store_true", help="stream the solver log")

@@ -1,4 +1,5 @@
-"""The demos: name -> (problem file stem in problems/, data file stem in data/)."""
+"""The demos: name -> (problem file stem in problems/, data file stem in data/), the solver
+of the demos that are not solved by Ipopt, and Amplify's published objectives."""
 from __future__ import annotations
 
 DEMOS: dict[str, tuple[str, str]] = {
@@ -9,7 +10,11 @@ DEMOS: dict[str, tuple[str, str]] = {
     "five_link": ("five_link", "five_link"),
     "five_link_phc": ("five_link_phc", "five_link_phc"),
     "biped_hzd": ("biped_hzd", "biped_hzd"),
+    "grasp": ("grasp", "grasp"),
 }
+
+# Demos not solved by Ipopt (pyamplify.solve and `pyamplify run` without a solver).
+DEMO_SOLVERS: dict[str, str] = {"grasp": "bonmin"}
 
 # Objectives published by Amplify (benchmark.csv, Ipopt 3.12.13, default options).
 PUBLISHED = {
@@ -20,4 +25,5 @@ PUBLISHED = {
     "five_link": 260.4300852955142,
     "five_link_phc": 443.14228437220777,
     "biped_hzd": 5.730000208385529,
+    "grasp": 4,  # fingers (Gurobi 12.0.3, SCIP 9.2.2, RAPOSa; catalog B.9)
 }
