@@ -16,6 +16,11 @@ DEMOS: dict[str, tuple[str, str]] = {
 # Demos not solved by Ipopt (pyamplify.solve and `pyamplify run` without a solver).
 DEMO_SOLVERS: dict[str, str] = {"grasp": "bonmin"}
 
+# Bonmin's advice for nonconvex models (users' manual, "Getting good solutions to nonconvex
+# problems"): NLP branch-and-bound, the root relaxation re-solved from random points.
+BONMIN_NONCONVEX: dict[str, object] = {"bonmin.algorithm": "B-BB",
+                                       "bonmin.num_resolve_at_root": 5}
+
 # Objectives published by Amplify (benchmark.csv, Ipopt 3.12.13, default options).
 PUBLISHED = {
     "acrobot": 69.87764162063803,

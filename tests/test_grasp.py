@@ -16,13 +16,12 @@ from pyomo.environ import value
 import pyamplify
 from pyamplify.api import load_problem, max_violation, problem_sizes
 from pyamplify.datafile import instantiate
-from pyamplify.demos import PUBLISHED
+from pyamplify.demos import BONMIN_NONCONVEX as NONCONVEX, PUBLISHED
 from pyamplify.errors import DataError
 from pyamplify.tja import jac_view
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEM, DATA = ROOT / "problems" / "grasp.py", ROOT / "data" / "grasp.dat"
-NONCONVEX = {"bonmin.algorithm": "B-BB", "bonmin.num_resolve_at_root": 5}
 # top edge at x = 2 and bottom edge at x = -2 (1 N each), left edge at z = -1 and right edge
 # at z = 1 (2 N each): zero net force and moment about y, four independent wrenches
 FOUR_FINGERS = {1: 1.0, 109: 1.0, 103: 2.0, 211: 2.0}
