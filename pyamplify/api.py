@@ -86,6 +86,13 @@ def demo_files(demo: str) -> tuple[Path, Path]:
     return PROBLEMS / f"{problem}.py", DATA / f"{data}.dat"
 
 
+def demo_solver(demo: str | None) -> str:
+    """The solver a demo is run with when none is given (ipopt unless DEMO_SOLVERS says)."""
+    from pyamplify.demos import DEMO_SOLVERS
+
+    return DEMO_SOLVERS.get(demo, "ipopt")
+
+
 def _nl_sizes(workdir: Path) -> tuple[int, int, int]:
     """(variables, equalities, inequalities) from the header of the NL file Pyomo wrote."""
     nl = next(workdir.glob("*.nl"))
@@ -149,6 +156,18 @@ def _solve_v2(inst, options: dict, tee: bool):
             "sizes": sizes, "versions": _versions(res.solver_version)}
 
 
+def problem_sizes(inst) -> tuple[int, int, int]:
+    """(variables, equalities, inequalities) of the active problem, as the NL writer counts."""
+    from pyomo.core.expr.visitor import identify_variables
+
+    rows = list(inst.component_data_objects(Constraint, active=True))
+    exprs = [cd.body for cd in rows] + [o.expr for o in inst.component_data_objects(
+        Objective, active=True)]
+    free = {id(x) for e in exprs for x in identify_variables(e, include_fixed=False)}
+    n_eq = sum(1 for cd in rows if cd.equality)
+    return len(free), n_eq, len(rows) - n_eq
+
+
 def _load_last_point(res) -> None:
     """Load the solver's final point, optimal or not (an iteration limit keeps its iterate).
 
@@ -161,15 +180,17 @@ def _load_last_point(res) -> None:
 
 
 def solve(demo: str | None = None, *, problem: str | Path | None = None,
-          data: DataSource | None = None, solver: str = "ipopt", options: dict | None = None,
-          tee: bool = False, manager: str | None = None) -> SolveResult:
+          data: DataSource | None = None, solver: str | None = None,
+          options: dict | None = None, tee: bool = False,
+          manager: str | None = None) -> SolveResult:
     """Build the problem on its data, solve it and return a SolveResult.
 
     ``solve('acrobot')`` uses problems/acrobot.py and data/acrobot.dat; ``problem=`` and
     ``data=`` (a .dat/.json path or a data dict) override either.  ``solver`` is a program
-    of the portfolio (``pyamplify solvers``); Ipopt runs through pyomo.contrib.solver, the
-    others through Pyomo's ASL interface.  ``manager='neos'`` sends the job through Pyomo's
-    NEOS client (needs NEOS_EMAIL; see pyamplify.neos_client); ``write_s`` is then None.
+    of the portfolio (``pyamplify solvers``); None picks the demo's solver
+    (``pyamplify.demos.DEMO_SOLVERS``, else ipopt).  Ipopt runs through pyomo.contrib.solver,
+    the others through Pyomo's ASL interface.  ``manager='neos'`` sends the job through
+    Pyomo's NEOS client (needs NEOS_EMAIL; see pyamplify.neos_client); ``write_s`` is then None.
     """
     if demo is None and problem is None:
         raise AmplifyError("give a demo name or a problem file")
@@ -178,6 +199,7 @@ def solve(demo: str | None = None, *, problem: str | Path | None = None,
     model = load_problem(problem or default_problem)
     inst = instantiate(model, data if data is not None else default_data)
     build_s = time.perf_counter() - t0
+    solver = solver or demo_solver(demo)
     if solver == "ipopt" and manager is None:
         out = _solve_v2(inst, dict(options or {}), tee)
     else:

@@ -81,11 +81,12 @@ def _neos(inst, solver: str, options: dict, tee: bool):
 
 def _sizes(inst, results) -> tuple[int, int, int]:
     """(variables, equalities, inequalities) of the NLP sent: the variable count of the
-    ``.sol`` header, the constraints counted on the instance (all active ones are written)."""
-    from pyomo.environ import Constraint
+    ``.sol`` header (counted on the instance when no point came back), the constraints
+    counted on the instance (all active ones are written)."""
+    from pyamplify.api import problem_sizes
 
-    rows = [c.equality for c in inst.component_data_objects(Constraint, active=True)]
-    return results.problem[0].number_of_variables, sum(rows), len(rows) - sum(rows)
+    n_vars, n_eq, n_ineq = problem_sizes(inst)
+    return results.problem[0].number_of_variables or n_vars, n_eq, n_ineq
 
 
 def solve_asl(inst, solver: str, options: dict, tee: bool, manager: str | None) -> dict:

@@ -140,7 +140,9 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("demo", nargs="?", help="demo name, e.g. acrobot")
     run.add_argument("--problem", help="problem file (default problems/DEMO.py)")
     run.add_argument("--data", help="data file (default data/DEMO.dat)")
-    run.add_argument("--solver", default="ipopt", help="solver program (see `pyamplify solvers`)")
+    run.add_argument("--solver", default=None,
+                     help="solver program (see `pyamplify solvers`; default: the demo's "
+                          "solver, else ipopt)")
     run.add_argument("--manager", choices=["neos"], default=None,
                      help="solve through Pyomo's NEOS client (needs NEOS_EMAIL)")
     run.add_argument("-o", "--option", action="append", default=[], metavar="KEY=VALUE",

@@ -1,4 +1,5 @@
-"""The demos: name -> (problem file stem in problems/, data file stem in data/)."""
+"""The demos: name -> (problem file stem in problems/, data file stem in data/), the solver
+of the demos that are not solved by Ipopt, and Amplify's published objectives."""
 from __future__ import annotations
 
 DEMOS: dict[str, tuple[str, str]] = {
@@ -14,7 +15,16 @@ DEMOS: dict[str, tuple[str, str]] = {
     "spot_jump_rk4": ("spot_jump", "spot_jump_rk4"),
     "arm_reach": ("arm_reach", "arm_reach"),
     "kinematic_car": ("kinematic_car", "kinematic_car"),
+    "grasp": ("grasp", "grasp"),
 }
+
+# Demos not solved by Ipopt (pyamplify.solve and `pyamplify run` without a solver).
+DEMO_SOLVERS: dict[str, str] = {"grasp": "bonmin"}
+
+# Bonmin's advice for nonconvex models (users' manual, "Getting good solutions to nonconvex
+# problems"): NLP branch-and-bound, the root relaxation re-solved from random points.
+BONMIN_NONCONVEX: dict[str, object] = {"bonmin.algorithm": "B-BB",
+                                       "bonmin.num_resolve_at_root": 5}
 
 # Objectives published by Amplify (benchmark.csv, Ipopt 3.12.13, default options).
 PUBLISHED = {
@@ -26,4 +36,5 @@ PUBLISHED = {
     "five_link_phc": 443.14228437220777,
     "biped_hzd": 5.730000208385529,
     "kinematic_car": 1.9589704802783663,
+    "grasp": 4,  # fingers (Gurobi 12.0.3, SCIP 9.2.2, RAPOSa; catalog B.9)
 }
