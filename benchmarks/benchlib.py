@@ -29,6 +29,8 @@ class Run:
     process_s: float
     ipopt_s: float | None = None
     error: str | None = None
+    log: str = ""                    # the run's stdout (the solver log with --tee)
+    peak_rss_mb: float | None = None  # largest resident set of the process tree
 
 
 @dataclass
@@ -63,13 +65,22 @@ def _failure(proc: subprocess.CompletedProcess) -> str:
     return f"exit {proc.returncode}: {lines[-1] if lines else 'no output'}"
 
 
+# runs a command and reports the peak RSS of its process tree (KiB, Linux) on stderr
+_PEAK_RSS = ("import resource, subprocess, sys; p = subprocess.run(sys.argv[1:]); "
+             "print('PEAK_RSS_KB', resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, "
+             "file=sys.stderr); sys.exit(p.returncode)")
+_PEAK_LINE = re.compile(r"PEAK_RSS_KB (\d+)")
+
+
 def run_demo(demo: str, timeout_s: float = 600.0, extra: tuple[str, ...] = ()) -> Run:
     """Solve ``demo`` in a fresh ``python -m pyamplify.cli run DEMO --json --tee`` process.
 
     ``--tee`` streams the Ipopt log so that Ipopt's own "Total seconds in IPOPT" can be read;
     the JSON record stays the last stdout line.  ``extra``: more ``pyamplify run`` arguments.
+    The process runs under a small wrapper that reports the peak RSS of its process tree.
     """
-    cmd = [sys.executable, "-m", "pyamplify.cli", "run", demo, "--json", "--tee", *extra]
+    cmd = [sys.executable, "-c", _PEAK_RSS, sys.executable, "-m", "pyamplify.cli", "run", demo,
+           "--json", "--tee", *extra]
     t0 = time.perf_counter()
     try:
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
@@ -79,7 +90,9 @@ def run_demo(demo: str, timeout_s: float = 600.0, extra: tuple[str, ...] = ()) -
     record = _last_json(proc.stdout)
     found = _IPOPT_SECONDS.findall(proc.stdout)
     ipopt_s = float(found[-1]) if found else None
-    return Run(record, process_s, ipopt_s, None if record else _failure(proc))
+    peak = _PEAK_LINE.findall(proc.stderr)
+    return Run(record, process_s, ipopt_s, None if record else _failure(proc), proc.stdout,
+               int(peak[-1]) / 1024 if peak else None)
 
 
 def run_demos(demos: list[str], repeats: int) -> list[DemoRuns]:

@@ -13,6 +13,7 @@ MODULES = [
     "optimtraj",
     "bipeds",
     "urdf",
+    "spot",
     "solvers",
 ]
 

@@ -101,6 +101,7 @@ def _effort(m, nodes, force_nodes):
 model.JUMP = Objective(rule=lambda m: _effort(m, m.GRID0, m.GRID0))
 model.obj2 = Expression(rule=lambda m: _effort(
     m, [k for k in m.GRID0 if k == int(k)], m.STEP_NODES))
+model.REPORTED = ("obj2",)  # the paper's figure, in `pyamplify run --json`
 
 
 def _not_last(m, *index) -> bool:

@@ -43,15 +43,18 @@ class SolveResult:
     solver: str
     versions: dict[str, str]
     max_violation: float | None = None
+    reported: dict[str, float] = field(default_factory=dict)
     trajectory: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
     instance: Any = field(default=None, repr=False)
 
     def to_json(self) -> dict:
-        """The stable JSON record of ``pyamplify run --json`` (JSON_KEYS first)."""
+        """The stable JSON record of ``pyamplify run --json`` (JSON_KEYS first, then the
+        other fields, then the problem's REPORTED quantities such as Spot's ``obj2``)."""
         d = asdict(self)
         for k in ("trajectory", "instance"):
             d.pop(k)
-        return {k: d.pop(k) for k in JSON_KEYS} | d
+        reported = d.pop("reported")
+        return {k: d.pop(k) for k in JSON_KEYS} | d | reported
 
     def summary(self) -> str:
         """Human-readable multi-line summary."""
@@ -216,7 +219,13 @@ def solve(demo: str | None = None, *, problem: str | Path | None = None,
         write_s=out["write_s"], solve_s=total_s - build_s - (out["write_s"] or 0.0),
         total_s=total_s,
         solver=solver, versions=out["versions"], max_violation=max_violation(inst),
-        trajectory=trajectory(inst), instance=inst)
+        reported=reported(inst), trajectory=trajectory(inst), instance=inst)
+
+
+def reported(inst) -> dict[str, float]:
+    """Values of the components a problem lists in its ``REPORTED`` attribute."""
+    return {name: value(getattr(inst, name), exception=False)
+            for name in getattr(inst, "REPORTED", ())}
 
 
 _SINGLE_POINT_GRID = {

@@ -38,6 +38,7 @@ constants are floats, single-factor entries are aliases.
 """
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 
 import numpy as np
@@ -311,8 +312,8 @@ def euler(m, f, a, k=None):
     E = _v(m, "Ek", f, k)
     g = {key: E.get(key, 0.0) for key in ((2, 3), (3, 3), (1, 3), (1, 2), (1, 1))}
     args = {1: (g[2, 3], g[3, 3]), 2: (g[1, 3],), 3: (g[1, 2], g[1, 1])}[a]
-    if all(isinstance(x, float) for x in args):
-        return float(atan2(-args[0], args[1]) if a != 2 else np.arcsin(args[0]))
+    if all(isinstance(x, float) for x in args):  # a constant frame: exact, also at +-pi
+        return math.atan2(-args[0], args[1]) if a != 2 else math.asin(args[0])
     if k is None:
         return T.PATTERN
     return asin(args[0]) if a == 2 else atan2(-args[0], args[1])

@@ -19,6 +19,7 @@ import os
 import re
 import sys
 import tempfile
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterator
@@ -367,12 +368,14 @@ def _run_casadi(spec: SolverSpec, problem: NlProblem, plugin_opts: dict) -> tupl
     b = problem.builder
     import casadi
 
+    start = time.perf_counter()
     nlp = {"x": casadi.vertcat(*b.x), "f": b.f, "g": casadi.vertcat(*b.g)}
     opts = _nlpsol_options(spec, plugin_opts, list(b.discrete))
     solver = casadi.nlpsol("solver", spec.plugin, nlp, opts)
+    setup_s = time.perf_counter() - start
     result = solver(x0=b.x_init, lbx=b.x_lb, ubx=b.x_ub, lbg=b.g_lb, ubg=b.g_ub,
                     lam_g0=b.lambda_init)
-    return result, solver.stats()
+    return result, solver.stats() | {"setup_s": setup_s}
 
 
 def _option_rejected(spec: SolverSpec, name: str, value: object) -> bool:
@@ -542,14 +545,19 @@ def _solve_stub(spec: SolverSpec, inv: Invocation) -> None:
     except (OptionError, OSError) as err:
         raise DriverError(str(err), EXIT_USAGE) from None
     nl_path, sol_path = _nl_path(inv.stub)
+    start = time.perf_counter()
     try:
         problem = read_nl(nl_path)
     except NlReadError as err:
         raise DriverError(str(err), EXIT_NL) from None
+    read_s = time.perf_counter() - start
     _announce(spec, problem, options)
     result, stats = solve(spec, problem, options)
     sol = spec.sol(problem, result, stats)
     print(f"\n{sol.message}\n", flush=True)
+    if str(options.solver.get("print_timing_statistics", "no")).lower() == "yes":
+        print(f"pyamplify driver: .nl read {read_s:.3f} s, derivative setup "
+              f"{stats.get('setup_s', 0.0):.3f} s (before the solver's own timing)", flush=True)
     if _wants_sol(inv, options):
         write_sol(sol_path, sol)
 

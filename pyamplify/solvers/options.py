@@ -68,7 +68,7 @@ def parse_assignment(word: str, origin: str) -> tuple[str, OptionValue]:
     name, sep, value = word.partition("=")
     if not sep or not name.strip():
         raise OptionError(f"{origin}: expected key=value, got {word!r}")
-    return name.strip().lower(), typed_value(value)
+    return name.strip(), typed_value(value)  # names are case-sensitive (Bonmin: heuristic_RINS)
 
 
 def parse_env_options(text: str, origin: str) -> list[tuple[str, OptionValue]]:
@@ -89,7 +89,7 @@ def read_option_file(path: Path) -> list[tuple[str, OptionValue]]:
             continue
         if len(words) != 2:
             raise OptionError(f"{path}:{lineno}: expected 'name value', got {line.strip()!r}")
-        entries.append((words[0].lower(), typed_value(words[1])))
+        entries.append((words[0], typed_value(words[1])))
     return entries
 
 
