@@ -1,4 +1,5 @@
-"""Shared helpers of the benchmark scripts: demo subprocesses, statistics, machine info, output."""
+"""Shared helpers of the benchmark scripts: demo subprocesses, build timing, statistics,
+machine info, output."""
 from __future__ import annotations
 
 import json
@@ -14,7 +15,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from pyamplify.api import demo_files
+from pyamplify.api import _nl_sizes, demo_files, load_problem
+from pyamplify.datafile import DataSource, instantiate
 from pyamplify.solvers.path import ensure_solvers_on_path
 
 RESULTS = Path(__file__).resolve().parent / "results"
@@ -105,6 +107,26 @@ def solver_startup(repeats: int) -> list[float]:
         subprocess.run(cmd, check=True, capture_output=True)
         times.append(time.perf_counter() - t0)
     return times
+
+
+def build_and_write(problem: Path, data: DataSource, workdir: Path) -> dict:
+    """Build ``problem`` on ``data`` and write its NL file into ``workdir``/nl.
+
+    Returns the times (s) of the build (problem file import + instantiation, with the
+    problem statement's presolve) and of Pyomo's NL write (linear presolve off, as in
+    ``pyamplify.solve``), the NL file size (bytes), the NLP sizes (variables, equalities,
+    inequalities) and the number of grid points.
+    """
+    t0 = time.perf_counter()
+    inst = instantiate(load_problem(problem), data)
+    t1 = time.perf_counter()
+    nl_dir = workdir / "nl"
+    nl_dir.mkdir(exist_ok=True)
+    nl = nl_dir / "model.nl"
+    inst.write(str(nl), format="nl", io_options={"linear_presolve": False})
+    t2 = time.perf_counter()
+    return {"points": len(inst.GRID0), "sizes": _nl_sizes(nl_dir), "nl_bytes": nl.stat().st_size,
+            "build_s": t1 - t0, "write_s": t2 - t1}
 
 
 def mean_sd(values: list[float | None], digits: int = 3) -> str:

@@ -14,6 +14,7 @@ MODULES = [
     "bipeds",
     "urdf",
     "solvers",
+    "scaling",
 ]
 
 

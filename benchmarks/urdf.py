@@ -16,10 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
-from benchlib import RESULTS, machine_lines, mean_sd, write_atomic
+from benchlib import RESULTS, build_and_write, machine_lines, mean_sd, write_atomic
 from pyamplify.amplify_dat import AmplData, write_pyomo_data
-from pyamplify.api import PROBLEMS, _nl_sizes, load_problem
-from pyamplify.datafile import instantiate
+from pyamplify.api import PROBLEMS
 from pyamplify.errors import DataError
 from pyamplify.problem_data import TRAPEZOIDAL, one_phase, param
 from pyamplify.urdf import example_robot, robot_from_urdf
@@ -81,14 +80,8 @@ def measure(urdf: Path, workdir: Path) -> dict:
     data = workdir / "robot.dat"
     _write_data(robot, data)
     t2 = time.perf_counter()
-    inst = instantiate(load_problem(PROBLEMS / "arm_reach.py"), data)
-    t3 = time.perf_counter()
-    nl_dir = workdir / "nl"
-    nl_dir.mkdir(exist_ok=True)
-    inst.write(str(nl_dir / "model.nl"), format="nl", io_options={"linear_presolve": False})
-    t4 = time.perf_counter()
-    return {"nq": robot.nq, "points": len(inst.GRID0), "sizes": _nl_sizes(nl_dir),
-            "read_s": t1 - t0, "data_s": t2 - t1, "build_s": t3 - t2, "write_s": t4 - t3}
+    return {"nq": robot.nq, "read_s": t1 - t0, "data_s": t2 - t1,
+            **build_and_write(PROBLEMS / "arm_reach.py", data, workdir)}
 
 
 def _robots(workdir: Path) -> dict[str, Path]:
