@@ -15,6 +15,7 @@ MODULES = [
     "urdf",
     "spot",
     "solvers",
+    "scaling",
 ]
 
 
