@@ -420,3 +420,55 @@ def test_arm_reach_pyomo_cli_route(tmp_path):
                    capture_output=True)
     sol = json.loads(out.read_text())["Solution"][1]
     assert sol["Objective"]["UTOT"]["Value"] == pytest.approx(ARM_REACH_OBJECTIVE, rel=1e-6)
+
+
+# ------------------------------------------------------------- frame Jacobians (issue #4)
+
+def _pin_state(model: pin.Model, robot, q, v):
+    """Pinocchio's (q, v) and, per our joint index, its column in Pinocchio's velocity."""
+    q_pin, v_pin, col = np.zeros(model.nq), np.zeros(model.nv), {}
+    for name in list(model.names)[1:]:
+        joint = model.joints[model.getJointId(name)]
+        ours = _our_indices(model, name, robot)
+        if joint.nq == 2 * joint.nv:
+            q_pin[joint.idx_q:joint.idx_q + 2] = [math.cos(q[ours[0]]), math.sin(q[ours[0]])]
+        else:
+            q_pin[joint.idx_q:joint.idx_q + joint.nq] = q[ours]
+        v_pin[joint.idx_v:joint.idx_v + joint.nv] = v[ours]
+        col.update({j: joint.idx_v + n for n, j in enumerate(ours)})
+    return q_pin, v_pin, np.array([col[j] for j in range(robot.nq)])
+
+
+@pytest.mark.parametrize("name", ["ur5", "kinova", "solo12"])
+def test_frame_kinematics_match_pinocchio(name):
+    """J, J-dot q-dot and y of frames on URDF links equal Pinocchio's (1e-9 relative)."""
+    from test_tja_pinocchio import _ang_lin, constraint_table, euler
+
+    robot = robot_from_urdf(example_robot(ROBOTS[name][0]))
+    model = pin_model(example_robot(ROBOTS[name][0]))
+    rng = np.random.default_rng(11)
+    bodies = [robot.nq, robot.nq // 2]
+    frames = [{"body": b, "R": pin.rpy.rpyToMatrix(*rng.uniform(-1, 1, 3)), "p": rng.normal(size=3),
+               "local": bool(n % 2)} for n, b in enumerate(bodies)]
+    fids = [model.addFrame(pin.Frame(f"f{n}", model.getJointId(robot.joint_names[fr["body"] - 1]),
+                                     0, pin.SE3(fr["R"], fr["p"]), pin.FrameType.OP_FRAME))
+            for n, fr in enumerate(frames)]
+    q, v = rng.uniform(-1, 1, robot.nq), rng.normal(size=robot.nq)
+    kin = pyamplify.constraint_kinematics(robot.to_data() | constraint_table(frames), q, v)[1]
+    q_pin, v_pin, cols = _pin_state(model, robot, q, v)
+    data = model.createData()
+    pin.forwardKinematics(model, data, q_pin, v_pin, np.zeros(model.nv))
+    pin.computeJointJacobians(model, data, q_pin)
+    pin.updateFramePlacements(model, data)
+    for n, (fid, fr) in enumerate(zip(fids, frames)):
+        ref = pin.LOCAL if fr["local"] else pin.LOCAL_WORLD_ALIGNED
+        acc = (pin.getFrameAcceleration if fr["local"] else pin.getFrameClassicalAcceleration)(
+            model, data, fid, ref)
+        rows = slice(6 * n, 6 * n + 6)
+        J = _ang_lin(pin.getFrameJacobian(model, data, fid, ref)[:, cols])
+        placement = data.oMf[fid]
+        y = np.concatenate([euler(placement.rotation), placement.translation])
+        for ours, theirs in ((kin.J[rows], J), (kin.phi[rows], _ang_lin(acc.vector)),
+                             (kin.y[rows], y)):
+            np.testing.assert_allclose(ours, theirs, rtol=RTOL,
+                                       atol=RTOL * max(1.0, np.abs(theirs).max()))
