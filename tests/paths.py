@@ -25,3 +25,16 @@ def require_reference(module_level: bool = False) -> Path:
     if os.environ.get("CI"):
         pytest.fail(msg, pytrace=False)
     pytest.skip(msg, allow_module_level=module_level)
+
+
+def pyomo_cli_objective(tmp_path: Path, demo: str, objective: str, *args: str) -> float:
+    """Objective value of ``pyomo solve problems/DEMO.py data/DEMO.dat ARGS`` (the Pyomo CLI)."""
+    import json
+    import subprocess
+    import sys
+
+    out = tmp_path / "results.json"
+    subprocess.run([sys.executable, "-m", "pyomo.scripting.pyomo_main", "solve",
+                    str(ROOT / "problems" / f"{demo}.py"), str(ROOT / "data" / f"{demo}.dat"),
+                    *args, f"--save-results={out}"], check=True, cwd=tmp_path, capture_output=True)
+    return json.loads(out.read_text())["Solution"][1]["Objective"][objective]["Value"]

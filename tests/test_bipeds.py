@@ -12,6 +12,7 @@ from pyomo.environ import value
 
 import pyamplify
 from pyamplify.demos import PUBLISHED
+from paths import pyomo_cli_objective  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 # Amplify's post-presolve sizes (benchmark.csv); the minimal-coordinate and floating-base
@@ -63,13 +64,8 @@ def test_five_link_phc_stance(five_link_phc):
 
 
 def test_pyomo_cli_and_run_json_routes(tmp_path):
-    out = tmp_path / "results.json"
-    subprocess.run([sys.executable, "-m", "pyomo.scripting.pyomo_main", "solve",
-                    str(ROOT / "problems" / "five_link.py"), str(ROOT / "data" / "five_link.dat"),
-                    "--solver=ipopt", f"--save-results={out}"], check=True, cwd=tmp_path,
-                   capture_output=True)
-    sol = json.loads(out.read_text())["Solution"][1]
-    assert sol["Objective"]["UTOT"]["Value"] == pytest.approx(PUBLISHED["five_link"], rel=1e-5)
+    objective = pyomo_cli_objective(tmp_path, "five_link", "UTOT", "--solver=ipopt")
+    assert objective == pytest.approx(PUBLISHED["five_link"], rel=1e-5)
     proc = subprocess.run([sys.executable, "-m", "pyamplify.cli", "run", "five_link_phc",
                            "--data", str(ROOT / "data" / "five_link_phc.json"), "--json"],
                           check=True, capture_output=True, text=True)

@@ -14,7 +14,7 @@ from pyamplify.datafile import instantiate
 from pyamplify.demos import PUBLISHED
 
 ROOT = Path(__file__).resolve().parents[1]
-from paths import require_reference  # noqa: E402
+from paths import pyomo_cli_objective, require_reference  # noqa: E402
 # Amplify's post-presolve NLP sizes (benchmark.csv): variables, equalities, inequalities
 PAPER_SIZES = {"acrobot": (132, 116, 18), "cart_pole_force": (202, 176, 0),
                "cart_pole_time": (80, 74, 0), "moving_block": (116, 88, 0)}
@@ -51,13 +51,8 @@ def test_original_amplify_file_is_accepted():
 
 
 def test_pyomo_cli_route(tmp_path):
-    out = tmp_path / "results.json"
-    subprocess.run([sys.executable, "-m", "pyomo.scripting.pyomo_main", "solve",
-                    str(ROOT / "problems" / "cart_pole_force.py"),
-                    str(ROOT / "data" / "cart_pole_force.dat"), "--solver=ipopt",
-                    f"--save-results={out}"], check=True, cwd=tmp_path, capture_output=True)
-    sol = json.loads(out.read_text())["Solution"][1]
-    assert sol["Objective"]["UTOT"]["Value"] == pytest.approx(PUBLISHED["cart_pole_force"], rel=1e-5)
+    objective = pyomo_cli_objective(tmp_path, "cart_pole_force", "UTOT", "--solver=ipopt")
+    assert objective == pytest.approx(PUBLISHED["cart_pole_force"], rel=1e-5)
 
 
 def test_cli_run_json_schema():

@@ -4,9 +4,6 @@ The optimum is 4 fingers (the lower bound nf); a hand-built 4-finger grasp certi
 local MINLP routes do not find it (see README, "Grasp (mixed-integer)"); the solution they do
 find is checked for the physics the problem states.
 """
-import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +16,7 @@ from pyamplify.datafile import instantiate
 from pyamplify.demos import BONMIN_NONCONVEX as NONCONVEX, PUBLISHED
 from pyamplify.errors import DataError
 from pyamplify.tja import jac_view
+from paths import pyomo_cli_objective  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEM, DATA = ROOT / "problems" / "grasp.py", ROOT / "data" / "grasp.dat"
@@ -130,13 +128,9 @@ def test_bonmin_defaults_is_the_demo_solver():
 
 
 def test_pyomo_cli_route(tmp_path, bonmin_nonconvex):
-    out = tmp_path / "results.json"
     options = " ".join(f"{k}={v}" for k, v in NONCONVEX.items())
-    subprocess.run([sys.executable, "-m", "pyomo.scripting.pyomo_main", "solve", str(PROBLEM),
-                    str(DATA), "--solver=bonmin", f"--solver-options={options}",
-                    f"--save-results={out}"], check=True, cwd=tmp_path, capture_output=True)
-    sol = json.loads(out.read_text())["Solution"][1]
-    fingers = sol["Objective"]["NUM_FINGERS"]["Value"]
+    fingers = pyomo_cli_objective(tmp_path, "grasp", "NUM_FINGERS", "--solver=bonmin",
+                                  f"--solver-options={options}")
     assert fingers == pytest.approx(bonmin_nonconvex.objective, abs=1e-6)
 
 

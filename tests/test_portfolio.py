@@ -15,6 +15,7 @@ import pyamplify
 from pyamplify.demos import PUBLISHED
 from pyamplify.errors import AmplifyError
 from pyamplify.solvers.portfolio import ENTRIES, SOLVERS
+from paths import pyomo_cli_objective  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 FIXTURES = ROOT / "tests" / "fixtures"
@@ -102,13 +103,8 @@ def test_kinematic_car_uno_default_options_stop_infeasible() -> None:
 
 
 def test_kinematic_car_pyomo_and_cli_routes(tmp_path: Path) -> None:
-    out = tmp_path / "results.json"
-    subprocess.run([sys.executable, "-m", "pyomo.scripting.pyomo_main", "solve",
-                    str(ROOT / "problems" / "kinematic_car.py"),
-                    str(ROOT / "data" / "kinematic_car.dat"), "--solver=ipopt",
-                    f"--save-results={out}"], check=True, cwd=tmp_path, capture_output=True)
-    sol = json.loads(out.read_text())["Solution"][1]
-    assert sol["Objective"]["TIME"]["Value"] == pytest.approx(CAR, rel=1e-5)
+    assert pyomo_cli_objective(tmp_path, "kinematic_car", "TIME", "--solver=ipopt") == (
+        pytest.approx(CAR, rel=1e-5))
     run = subprocess.run([sys.executable, "-m", "pyamplify.cli", "run", "kinematic_car",
                           "--json"], capture_output=True, text=True, check=True)
     assert json.loads(run.stdout.splitlines()[-1])["objective"] == pytest.approx(CAR, rel=1e-5)

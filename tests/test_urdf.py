@@ -25,6 +25,7 @@ from pyamplify.datafile import instantiate
 from pyamplify.errors import DataError
 from pyamplify.spatial import twist_pose
 from pyamplify.urdf import example_robot, pose_twist, robot_from_urdf
+from paths import pyomo_cli_objective  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 RTOL = 1e-9
@@ -182,7 +183,7 @@ def test_fixed_child_equals_hand_merged_link(tmp_path):
     """Link a + fixed child c (offset, rotated, own COM) + revolute grandchild b, against
     a URDF with a and c merged by hand and b's joint origin composed by hand."""
     a_mass, a_com, a_inertia = 2.0, np.array([0.1, 0.0, 0.0]), np.diag([0.01, 0.02, 0.03])
-    c_mass, c_inertia_c = 1.0, np.diag([0.004, 0.005, 0.006])
+    c_mass = 1.0  # inertia diag(0.004, 0.005, 0.006) in its own frame
     c_pos = np.array([0.0, 0.2, 0.0])  # c's frame: +0.2 y in a, rotated pi/2 about z
     c_inertia = np.array([[0.005, 0, 0], [0, 0.004, 0], [0, 0, 0.006]])  # rotated by hand
     com = (a_mass * a_com + c_mass * c_pos) / (a_mass + c_mass)
@@ -413,13 +414,8 @@ def test_arm_reach_solves_within_limits():
 
 @pytest.mark.slow
 def test_arm_reach_pyomo_cli_route(tmp_path):
-    out = tmp_path / "results.json"
-    subprocess.run([sys.executable, "-m", "pyomo.scripting.pyomo_main", "solve",
-                    str(ROOT / "problems" / "arm_reach.py"), str(ROOT / "data" / "arm_reach.dat"),
-                    "--solver=ipopt", f"--save-results={out}"], check=True, cwd=tmp_path,
-                   capture_output=True)
-    sol = json.loads(out.read_text())["Solution"][1]
-    assert sol["Objective"]["UTOT"]["Value"] == pytest.approx(ARM_REACH_OBJECTIVE, rel=1e-6)
+    objective = pyomo_cli_objective(tmp_path, "arm_reach", "UTOT", "--solver=ipopt")
+    assert objective == pytest.approx(ARM_REACH_OBJECTIVE, rel=1e-6)
 
 
 # ------------------------------------------------------------- frame Jacobians (issue #4)
