@@ -17,6 +17,8 @@ from pyamplify.solvers.portfolio import SOLVERS
 
 REPEATS = 3
 DEMO = "kinematic_car"
+# label -> `pyamplify run` arguments of the runs with one non-default option
+WITH_OPTION = {"uno (preset=ipopt)": ("--solver", "uno", "-o", "preset=ipopt")}
 OUTPUT = RESULTS / "solvers.md"
 PATH_PNG, INPUTS_PNG = RESULTS / "kinematic_car_path.png", RESULTS / "kinematic_car_inputs.png"
 
@@ -41,15 +43,15 @@ def _status(runs: DemoRuns) -> str:
     return ", ".join(f"{status} {n}/{len(runs.runs)}" for status, n in counts.most_common())
 
 
-def _row(name: str, runs: DemoRuns) -> str:
+def _row(label: str, runs: DemoRuns) -> str:
     """One table row: solver, version, status, objective, difference, iterations, times."""
     records = runs.records
     if not records:
-        return f"| {name} | | {_status(runs)} | | | | | |"
+        return f"| {label} | | {_status(runs)} | | | | | |"
     first = records[0]
     objective = first["objective"]
     diff = (objective - PUBLISHED[DEMO]) / PUBLISHED[DEMO] if objective is not None else None
-    cells = [name, first["versions"].get(name, "?"), _status(runs),
+    cells = [label, first["versions"].get(label.split()[0], "?"), _status(runs),
              "n/a" if objective is None else f"{objective:.10g}",
              "n/a" if diff is None else f"{diff:.1e}",
              str(first["iterations"] if first["iterations"] is not None else "n/a"),
@@ -106,7 +108,14 @@ def _report(rows: dict[str, DemoRuns], repeats: int) -> str:
              "5xx, Pyomo's internalSolverError) returns no point: objective n/a.", "",
              "| solver | version | status | objective | difference | iterations | "
              "max violation | wall time [s] |", "|---|---|---|---|---|---|---|---|"]
-    lines += [_row(name, runs) for name, runs in rows.items()]
+    lines += [_row(name, runs) for name, runs in rows.items() if name in SOLVERS]
+    lines += ["", "## With one non-default option", "",
+              "Not part of the default-options comparison above: the option a user of that "
+              "solver would set for a problem seeded at zero (Uno's interior-point preset "
+              "instead of its default filter-SQP preset, whose first QP is infeasible at the "
+              "zero seed).", "", "| solver | version | status | objective | difference | "
+              "iterations | max violation | wall time [s] |", "|---|---|---|---|---|---|---|---|"]
+    lines += [_row(name, runs) for name, runs in rows.items() if name not in SOLVERS]
     lines += ["", "## Paper (AMPL, same NLP: 391 variables, 341 equalities)", "",
               "| solver | outcome | objective | wall time [s] |", "|---|---|---|---|"]
     lines += [f"| {s} | {o} | {obj} | {w} |" for s, o, obj, w in PAPER]
@@ -119,10 +128,10 @@ def run(repeats: int) -> None:
     import pyamplify
 
     rows = {}
-    for name in SOLVERS:
-        rows[name] = DemoRuns(DEMO, [run_demo(DEMO, extra=("--solver", name))
-                                     for _ in range(repeats)])
-        print(f"  {name}: {_status(rows[name])}", flush=True)
+    runs = {name: ("--solver", name) for name in SOLVERS} | WITH_OPTION
+    for label, extra in runs.items():
+        rows[label] = DemoRuns(DEMO, [run_demo(DEMO, extra=extra) for _ in range(repeats)])
+        print(f"  {label}: {_status(rows[label])}", flush=True)
     _plots(pyamplify.solve(DEMO))
     write_atomic(OUTPUT, _report(rows, repeats))
     print(f"wrote {OUTPUT}, {PATH_PNG.name}, {INPUTS_PNG.name}")

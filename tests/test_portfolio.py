@@ -102,6 +102,18 @@ def test_kinematic_car_uno_default_options_stop_infeasible() -> None:
     assert r.status == "infeasible"
 
 
+@pytest.mark.parametrize(("solver", "options", "objective"), [
+    ("bonmin", {}, 1.9590243219206969),             # CONOPT's local optimum in the paper
+    ("uno", {"preset": "ipopt"}, PUBLISHED["kinematic_car"]),
+])
+def test_kinematic_car_other_local_solvers(solver, options, objective) -> None:
+    """Bonmin (default options) and Uno's interior-point preset also solve the car."""
+    r = pyamplify.solve("kinematic_car", solver=solver, options=options)
+    assert r.status == "optimal"
+    assert r.objective == pytest.approx(objective, rel=1e-6)
+    assert r.max_violation < 1e-8
+
+
 def test_kinematic_car_pyomo_and_cli_routes(tmp_path: Path) -> None:
     assert pyomo_cli_objective(tmp_path, "kinematic_car", "TIME", "--solver=ipopt") == (
         pytest.approx(CAR, rel=1e-5))
