@@ -31,9 +31,10 @@ import math
 from functools import lru_cache
 from typing import Sequence
 
-from pyomo.environ import (Any, Expression, NonNegativeIntegers, Param, Reals, Set, Var)
+from pyomo.environ import Any, Expression, NonNegativeIntegers, Param, Reals, Set
 
 from pyamplify.errors import DataError
+from pyamplify.state import seeded_var
 
 BEZ_COLS = ("DER", "CP_ROW", "CP_COL")
 BEZ_SUBGRID_COLS = ("BEG", "END")
@@ -134,15 +135,11 @@ def declare(m) -> None:
     m.BEZ_CTL_IDX = Set(dimen=4, ordered=True, initialize=lambda m: [
         (l, s, r, c) for (l, s) in m.BEZ_SUB for r in range(int(m.bez[l, "CP_ROW"]))
         for c in range(_ncp(m, l))])
-    m.bez_ctls_seed = Param(m.BEZ_CTL_IDX, within=Reals, default=0)
-    m.bez_ctls = Var(m.BEZ_CTL_IDX, within=Reals,
-                     initialize=lambda m, l, s, r, c: m.bez_ctls_seed[l, s, r, c])
+    seeded_var(m, "bez_ctls", m.BEZ_CTL_IDX)
 
     m.BEZ_TAU_IDX = Set(dimen=3, ordered=True, initialize=lambda m: [
         (l, s, k) for (l, s) in m.BEZ_SUB for k in _sub_points(m, l, s)])
-    m.bez_tau_seed = Param(m.BEZ_TAU_IDX, within=Reals, default=0)
-    m.bez_tau = Var(m.BEZ_TAU_IDX, bounds=(0, 1),
-                    initialize=lambda m, l, s, k: m.bez_tau_seed[l, s, k])
+    seeded_var(m, "bez_tau", m.BEZ_TAU_IDX, bounds=(0, 1))
 
     m.BEZ_Y_IDX = Set(dimen=5, ordered=True, initialize=lambda m: [
         (l, s, r, d, k) for (l, s) in m.BEZ_SUB for r in range(int(m.bez[l, "CP_ROW"]))

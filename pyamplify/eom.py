@@ -22,11 +22,12 @@ Provides:
 """
 from __future__ import annotations
 
-from pyomo.environ import BuildAction, Constraint, Expression, Param, Reals, Set, Var
+from pyomo.environ import BuildAction, Constraint, Expression, Param, Reals, Set
 
 from pyamplify import _terms as T
 from pyamplify.crba import M_entry
 from pyamplify.errors import DataError
+from pyamplify.state import seeded_var
 from pyamplify.tja import jac_view, row_value
 
 
@@ -65,12 +66,6 @@ def _jtf_terms(m, i, j, k=None) -> list:
 def _eom(m, i, j, k):
     lhs = T.total(id_terms(m, j, k) if m.EOM_FORM == "rnea" else eom_terms(m, j, k))
     return lhs == (m.JT_f[i, j, k] if (i, j, k) in m.JTF_IDX else 0)
-
-
-def _seeded(m, name: str, index, **kw) -> None:
-    seed = Param(index, default=0, within=Reals)
-    setattr(m, f"{name}_seed", seed)
-    setattr(m, name, Var(index, initialize=lambda m, *ix: getattr(m, f"{name}_seed")[ix], **kw))
 
 
 def j_dot(m, i, r, k, x) -> list:
@@ -133,7 +128,7 @@ def declare_impacts(m) -> None:
         post for _, post in m.PIM if m.PHASE_OF[post] == i])
     m.IMPULSE_IDX = Set(dimen=3, ordered=True, initialize=lambda m: [
         (i, r, k) for (i, r) in m.CON_FROWS for k in m.PIM_POST[i]])
-    _seeded(m, "iota", m.IMPULSE_IDX)
+    seeded_var(m, "iota", m.IMPULSE_IDX)
     m.epsilon = Param(m.CON_MGRID, default=0, within=Reals)
     m.TPI = Constraint(m.PIM, rule=lambda m, pre, post: m.t[post] == m.t[pre])
     m.IME = Constraint(m.PIM, m.Q, rule=_ime)
@@ -144,14 +139,14 @@ def declare_impacts(m) -> None:
 
 def declare(m) -> None:
     """Declare the dynamics of every phase, the output constraints and the impact maps."""
-    _seeded(m, "f", m.CON_FGRID)
+    seeded_var(m, "f", m.CON_FGRID)
     m.JTF_IDX = Set(dimen=3, ordered=True, initialize=lambda m: [
         (i, j, k) for i in m.PHASES for j in m.Q if _jtf_terms(m, i, j)
         for k in m.GRID[i] if k in m.DYN_GRID])
     m.JT_f = Expression(m.JTF_IDX, rule=lambda m, i, j, k: T.total(_jtf_terms(m, i, j, k)))
     m.EOM = Constraint(m.DYN_PHASE_GRID, m.Q, rule=lambda m, i, k, j: _eom(m, i, j, k))
     for name in ("g_des", "gd_des", "gdd_des"):
-        _seeded(m, name, m.CON_MGRID)
+        seeded_var(m, name, m.CON_MGRID)
     m.CONQ = Constraint(m.CON_MGRID, rule=lambda m, i, r, k: (
         row_value(m, "y", i, r, k) == m.g_des[i, r, k]))
     m.CONV = Constraint(m.CON_MGRID, rule=lambda m, i, r, k: (

@@ -27,9 +27,10 @@ from __future__ import annotations
 
 import math
 
-from pyomo.environ import Any, BuildAction, NonNegativeReals, Param, Reals, Set, Var
+from pyomo.environ import Any, BuildAction, NonNegativeReals, Param, Reals, Set
 
 from pyamplify.errors import DataError
+from pyamplify.state import seeded_var
 
 SUBPHASE_COLS = ("PHASE", "BEG", "END")
 LABEL_DIGITS = 6  # grid labels are compared after rounding to this many decimals
@@ -148,5 +149,4 @@ def declare(m) -> None:
     m.DYN_PHASE_GRID = Set(dimen=2, ordered=True, initialize=lambda m: [
         (i, k) for (i, k) in m.PHASE_GRID if k in m.DYN_GRID])
     m.PHASE_OF = Param(m.GRID0, initialize=lambda m, k: int(math.floor(subphase_of(m, k))))
-    m.t_seed = Param(m.GRID0, default=0, within=Reals)
-    m.t = Var(m.GRID0, initialize=lambda m, k: m.t_seed[k])
+    seeded_var(m, "t", m.GRID0)

@@ -21,10 +21,11 @@ from __future__ import annotations
 import math
 
 from pyomo.environ import (Any, Constraint, NonNegativeIntegers, NonNegativeReals, Param,
-                           Reals, Set, Var)
+                           Reals, Set)
 
 from pyamplify.errors import DataError
 from pyamplify.grid import label, subphase_of
+from pyamplify.state import seeded_var
 
 # rows the presolve reads: linear, or bilinear in h and the state (linear once one is fixed)
 PRESOLVE_CONSTRAINTS = ("ODE_DEFTIME", "ODE_COLTIME", "ODE_DEFSTEP", "ODE_DEFQ", "ODE_DEFV",
@@ -130,8 +131,7 @@ def _defstep(m, s, i):
 
 def declare(m) -> None:
     """Declare step sizes and the defect/collocation constraints of Eq. RK."""
-    m.h_seed = Param(m.ODE_STEPS, within=Reals, default=0)
-    m.h = Var(m.ODE_STEPS, within=NonNegativeReals, initialize=lambda m, s, i: m.h_seed[s, i])
+    seeded_var(m, "h", m.ODE_STEPS, within=NonNegativeReals)
     m.ODE_COL_IDX = Set(dimen=3, ordered=True, initialize=lambda m: [
         (s, i, k) for (s, i) in m.ODE_STEPS for k in own_stages(m, s)])
     m.ODE_DEFQ = Constraint(m.ODE_STEPS, m.Q, rule=_defect(lambda m: m.q, lambda m: m.v))

@@ -21,11 +21,15 @@ def _q_bounds(m, j, k):
     return (None if math.isinf(lo) else lo, None if math.isinf(hi) else hi)
 
 
-def _seeded_var(m, name: str, bounds=None) -> None:
-    seed = Param(m.Q, m.GRID0, default=0, within=Reals)
-    setattr(m, f"{name}_seed", seed)
-    setattr(m, name, Var(m.Q, m.GRID0, bounds=bounds,
-                         initialize=lambda m, j, k: getattr(m, f"{name}_seed")[j, k]))
+def seeded_var(m, name: str, *index, **var_options) -> None:
+    """Declare Var <name> over ``index`` with initial values from Param <name>_seed (default 0).
+
+    Data files cannot initialise variables, so seeds are Params (``var x := ...`` of an
+    Amplify file becomes ``param x_seed``).
+    """
+    setattr(m, f"{name}_seed", Param(*index, default=0, within=Reals))
+    setattr(m, name, Var(*index, initialize=lambda m, *ix: getattr(m, f"{name}_seed")[ix],
+                         **var_options))
 
 
 def declare_dimension(m) -> None:
@@ -36,6 +40,6 @@ def declare_dimension(m) -> None:
 
 def declare(m) -> None:
     """Declare the decision variables q, v, a, u on Q x GRID[0]."""
-    _seeded_var(m, "q", bounds=_q_bounds)
+    seeded_var(m, "q", m.Q, m.GRID0, bounds=_q_bounds)
     for name in ("v", "a", "u"):
-        _seeded_var(m, name)
+        seeded_var(m, name, m.Q, m.GRID0)
