@@ -35,8 +35,16 @@ F_COLS = CONSTRAINT_COLS[10:17]
 TYPES = ("p", "v", "u")
 
 
+def entry(m, e) -> dict:
+    """Constraint-table entry e as {column: value} (read once per instance)."""
+    rows = m.__dict__.setdefault("_constraint_rows", {})
+    if e not in rows:
+        rows[e] = {c: m.constraint[e, c] for c in CONSTRAINT_COLS}
+    return rows[e]
+
+
 def _num(m, e, col) -> float:
-    return float(m.constraint[e, col])
+    return float(entry(m, e)[col])
 
 
 def _int_field(m, e, col, low: int, high: int | None = None) -> int:
@@ -98,14 +106,35 @@ def frame_key(m, e) -> tuple:
 
 def _rows(m, kinds: str):
     return lambda m, i: sorted({r for (p, r) in m.CON_ROWS if p == i
-                                and str(m.constraint[m.CON_R[p, r].first(), "TYPE"]) in kinds})
+                                and str(entry(m, m.CON_R[p, r].first())["TYPE"]) in kinds})
 
 
-def _frames(m):
-    first: dict = {}
-    for e in m.R:
-        first.setdefault(frame_key(m, e), e)
-    return first
+def _once(m, key: str, compute):
+    """compute(m), evaluated once per instance."""
+    cache = m.__dict__.setdefault("_constraint_derived", {})
+    if key not in cache:
+        cache[key] = compute(m)
+    return cache[key]
+
+
+def _frames(m) -> dict:
+    """frame_key -> the first entry with that frame."""
+    def first_entries(m):
+        first: dict = {}
+        for e in m.R:
+            first.setdefault(frame_key(m, e), e)
+        return first
+    return _once(m, "frames", first_entries)
+
+
+def _entries_of(m) -> dict:
+    """(phase, row) -> its entries, ascending."""
+    def group(m):
+        rows: dict = {}
+        for e in m.R:
+            rows.setdefault(row_of(m, e), []).append(e)
+        return rows
+    return _once(m, "rows", group)
 
 
 def declare(m) -> None:
@@ -115,10 +144,8 @@ def declare(m) -> None:
     m.CONSTRAINT_COLS = Set(initialize=CONSTRAINT_COLS, ordered=True)
     m.constraint = Param(m.R, m.CONSTRAINT_COLS, within=Any, default=0)
     m.CHECK_CONSTRAINTS = BuildAction(rule=_check)
-    m.CON_ROWS = Set(dimen=2, ordered=True, initialize=lambda m: sorted(
-        {row_of(m, e) for e in m.R}))
-    m.CON_R = Set(m.CON_ROWS, ordered=True, initialize=lambda m, i, r: [
-        e for e in m.R if row_of(m, e) == (i, r)])
+    m.CON_ROWS = Set(dimen=2, ordered=True, initialize=lambda m: sorted(_entries_of(m)))
+    m.CON_R = Set(m.CON_ROWS, ordered=True, initialize=lambda m, i, r: _entries_of(m)[i, r])
     for name, kinds in (("P", "p"), ("V", "v"), ("U", "u"), ("M", "pv"), ("F", "pu"),
                         ("J", "pvu")):
         setattr(m, f"CON_{name}", Set(m.PHASES, ordered=True, initialize=_rows(m, kinds)))

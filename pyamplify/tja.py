@@ -45,7 +45,7 @@ import numpy as np
 from pyomo.environ import Expression, Set, asin
 
 from pyamplify import _terms as T
-from pyamplify.constraints import F_COLS, R_COLS, body_of
+from pyamplify.constraints import F_COLS, R_COLS, body_of, entry
 from pyamplify.smooth import atan2
 from pyamplify.spatial import ZERO_TOL, _clean, _col, _row, joint_kind, skew, twist_pose
 
@@ -84,13 +84,14 @@ def _frame(values: tuple[float, ...]) -> dict:
 
 def frame(m, e) -> dict:
     """Pose (R, p) of entry e's constraint frame in its body's frame."""
-    return _frame(tuple(float(m.constraint[e, c]) for c in F_COLS))
+    return _frame(tuple(float(entry(m, e)[c]) for c in F_COLS))
 
 
 def selection(m, e) -> dict[int, float]:
     """Nonzero entries c -> R_c of entry e's row vector (c = 1..6)."""
-    return {c: float(m.constraint[e, col]) for c, col in enumerate(R_COLS, start=1)
-            if abs(float(m.constraint[e, col])) > ZERO_TOL}
+    row = entry(m, e)
+    return {c: float(row[col]) for c, col in enumerate(R_COLS, start=1)
+            if abs(float(row[col])) > ZERO_TOL}
 
 
 def _vec(a: np.ndarray) -> dict[int, float]:
@@ -366,8 +367,11 @@ def _phase_grid(m, owner):
 
 def _row_expression(m, name: str, terms_of) -> None:
     """Expression <name>[i, r, k] on the rows of CON_MGRID that are not identically zero."""
-    idx = Set(dimen=3, ordered=True, initialize=lambda m: [
-        (i, r, k) for (i, r, k) in m.CON_MGRID if T.not_zero(terms_of(m, i, r, None))])
+    def rows(m):
+        nonzero = {(i, r) for (i, r) in m.CON_MROWS if T.not_zero(terms_of(m, i, r, None))}
+        return [(i, r, k) for (i, r, k) in m.CON_MGRID if (i, r) in nonzero]
+
+    idx = Set(dimen=3, ordered=True, initialize=rows)
     setattr(m, f"{name.upper()}_IDX", idx)
     setattr(m, name, Expression(idx, rule=lambda m, i, r, k: T.total(terms_of(m, i, r, k))))
 
