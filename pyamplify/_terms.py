@@ -183,17 +183,13 @@ def quantity_view(m, name: str, owner, terms_of: Callable, k=None) -> dict:
     kinds = _kinds(m, name).get(owner, {})
     if k is None:
         return {key: (kd if isinstance(kd, float) else PATTERN) for key, kd in kinds.items()}
-    comp, cache = getattr(m, name), m.__dict__.setdefault("_alias_cache", {})
-    out = {}
+    comp, out = getattr(m, name), {}
     for key, kd in kinds.items():
         if isinstance(kd, float):
             out[key] = kd
         elif kd == "expr":
             out[key] = comp[_tup(owner) + _tup(key) + (k,)]
-        else:
-            ck = (name, owner, key, k)
-            if ck not in cache:
-                cache[ck] = terms_of(m, owner, key, k)[0][1]
-            out[key] = cache[ck]
+        else:  # an alias: the single factor of its single term
+            out[key] = terms_of(m, owner, key, k)[0][1]
     views[name, owner, k] = out
     return out
