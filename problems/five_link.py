@@ -15,7 +15,8 @@ from pyomo.environ import Constraint, Objective
 
 from pyamplify import amplify_model, control_effort, first_node, last_node, problem
 from pyamplify.biped import (PRE, STEP_CONSTRAINTS, declare_gait_data, declare_step_limits,
-                             declare_swing, pre_node, state)
+                             declare_swing, pre_node)
+from pyamplify.state import state
 from pyamplify.tja import row_value
 
 POST = 2  # the phase of the post-impact node

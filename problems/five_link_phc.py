@@ -15,7 +15,8 @@ from pyomo.environ import Constraint, Objective
 
 from pyamplify import amplify_model, control_effort, first_node, last_node, problem
 from pyamplify.biped import (STEP_CONSTRAINTS, declare_gait_data, declare_step_limits,
-                             declare_swing, state)
+                             declare_swing)
+from pyamplify.state import state
 
 
 def _links(m) -> list[int]:

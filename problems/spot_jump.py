@@ -15,7 +15,7 @@ Run: pyomo solve problems/spot_jump.py data/spot_jump_rk1.dat --solver=ipopt
 from pyomo.environ import Constraint, Expression, Objective, Param, Reals, Set
 
 from pyamplify import amplify_model, first_node, last_node, problem
-from pyamplify.biped import state
+from pyamplify.state import state
 
 PHASE, AXES = 1, 3   # the single phase; rows per foot (x, y, z: normal force last)
 

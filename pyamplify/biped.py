@@ -16,15 +16,10 @@ from math import pi
 
 from pyomo.environ import Constraint, Param, Reals, Set
 
+from pyamplify.state import state
 from pyamplify.statement import first_node
 
 PRE = 1  # the phase of the step, before the heel strike
-
-
-def state(m, i: int, k):
-    """State coordinate i of x = (q, v) at grid point k."""
-    n = int(m.nq)
-    return m.q[i, k] if i <= n else m.v[i - n, k]
 
 
 def pre_node(m):

@@ -8,6 +8,7 @@ Provides:
     v[j, k]         generalized velocities q-dot (rad/s or m/s)
     a[j, k]         generalized accelerations q-ddot (rad/s^2 or m/s^2)
     u[j, k]         generalized inputs (N m or N)
+Helper: ``state(m, i, k)``, coordinate i of the state x = (q, v) (AMPL's defined variable x).
 """
 from __future__ import annotations
 
@@ -30,6 +31,12 @@ def seeded_var(m, name: str, *index, **var_options) -> None:
     setattr(m, f"{name}_seed", Param(*index, default=0, within=Reals))
     setattr(m, name, Var(*index, initialize=lambda m, *ix: getattr(m, f"{name}_seed")[ix],
                          **var_options))
+
+
+def state(m, i: int, k):
+    """State coordinate i of x = (q, v) at grid point k."""
+    n = int(m.nq)
+    return m.q[i, k] if i <= n else m.v[i - n, k]
 
 
 def declare_dimension(m) -> None:
