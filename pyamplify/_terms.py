@@ -102,6 +102,11 @@ def terms(*candidates) -> list[tuple]:
     return [t for t in candidates if t is not None]
 
 
+def times(found: list[tuple], factor) -> list[tuple]:
+    """The terms multiplied by ``factor`` (a float folds into the coefficients)."""
+    return terms(*(term(c, *fs, factor) for c, *fs in found))
+
+
 def cross(x: dict, y: dict, r: int) -> list[tuple]:
     """Terms of (x cross y)[r] for 3-vector views keyed 1..3."""
     r1, r2 = r % 3 + 1, (r + 1) % 3 + 1

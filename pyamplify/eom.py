@@ -104,7 +104,7 @@ def _ime(m, pre, post, j):
         Mjl = M_entry(m, j, l_, pre)
         if Mjl is not None:
             found += [(1.0, Mjl, m.v[l_, post]), (-1.0, Mjl, m.v[l_, pre])]
-    found += [(-c, *fs) for c, *fs in _transpose_terms(m, i, j, post, m.CON_F[i], m.iota)]
+    found += T.times(_transpose_terms(m, i, j, post, m.CON_F[i], m.iota), -1.0)
     return T.total(found) == 0 if found else Constraint.Skip
 
 
@@ -117,7 +117,7 @@ def _postv(m, pre, post, r):
     found = j_dot(m, i, r, post, lambda j: m.v[j, post])
     eps = float(m.epsilon[i, r, post])
     if eps:
-        found += [(eps * c, *fs) for c, *fs in j_dot(m, i, r, post, lambda j: m.v[j, pre])]
+        found += T.times(j_dot(m, i, r, post, lambda j: m.v[j, pre]), eps)
     return T.total(found) == 0 if found else Constraint.Skip
 
 

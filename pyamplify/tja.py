@@ -130,10 +130,6 @@ def _plus(*parts: list) -> list[tuple]:
     return [t for part in parts for t in part]
 
 
-def _times(found: list[tuple], factor) -> list[tuple]:
-    return T.terms(*(T.term(c, *fs, factor) for c, *fs in found))
-
-
 def _entry(view: dict, a) -> list[tuple]:
     return T.terms(T.term(1.0, view[a])) if a in view else []
 
@@ -155,7 +151,7 @@ def d0_terms(m, j, a, k=None) -> list:
     Ep, jt = _body(m, "E0", m.P[j], k), joint(m, j)
     found = _rotate(Ep, _vec(jt["pF"]), a)
     if jt["kind"] == "prismatic":
-        found += _times(_rotate(Ep, _vec(jt["slide"]), a), _var(m, "q", j, k))
+        found += T.times(_rotate(Ep, _vec(jt["slide"]), a), _var(m, "q", j, k))
     return found
 
 
@@ -169,7 +165,7 @@ def z0_terms(m, j, a, k=None) -> list:
 
 def _rate_terms(m, j, a, k) -> list:
     """z_j q-dot_j."""
-    return _times(_entry(_v(m, "z0", j, k), a), _var(m, "v", j, k))
+    return T.times(_entry(_v(m, "z0", j, k), a), _var(m, "v", j, k))
 
 
 def w0_terms(m, j, a, k=None) -> list:
@@ -191,7 +187,7 @@ def pd0_terms(m, j, a, k=None) -> list:
 def _parent_cross_axis(m, j, a, k) -> list:
     """(w_P(j) x z_j) q-dot_j."""
     found = T.cross(_body(m, "w0", m.P[j], k), _v(m, "z0", j, k), a)
-    return _times(found, _var(m, "v", j, k))
+    return T.times(found, _var(m, "v", j, k))
 
 
 def wd0_terms(m, j, a, k=None) -> list:
@@ -334,7 +330,7 @@ def y_terms(m, i, r, k=None) -> list:
         x = _v(m, "x0", f, k)
         for c, rc in sel.items():
             if c > 3:
-                found += _times(_entry(x, c - 3), rc)
+                found += T.times(_entry(x, c - 3), rc)
             else:
                 ang = euler(m, f, c)
                 found += T.terms(T.term(rc, ang if isinstance(ang, float) or k is None
