@@ -3,7 +3,8 @@
 Reads: PHASES, PHASE_GRID, PHASE_OF, PIM, t (grid); Q, q, v, a, u (state); M_entry (crba);
        b, B_IDX (rnea); CON_*, CON_MGRID, CON_FGRID (constraints); J, phi, y, yd (tja).
 Provides:
-    f[i, r, k]          constraint force of row r in CON_F[i] at k in GRID[i] (N or N m; seed f_seed)
+    f[i, r, k]          constraint force of row r in CON_F[i] at k in GRID[i]
+                        (N or N m; seed f_seed)
     JT_f[i, j, k]       sum_r J[i, r, j, k] f[i, r, k] (JTF_IDX: structurally nonzero only)
     EOM[i, k, j]        M(q) a + b(q, v) - u = J^T f on the phases' grid points (DYN_GRID); the
                         left side is tau(q, v, a) - u from Alg. 2 with accelerations

@@ -28,11 +28,16 @@ def _qd(m, i, k):
     return T.PATTERN if k is None else m.v[i, k]
 
 
-def _parent_a(m, i, comp, name="spat_a", nz="A_NZ"):
+# (acceleration, force) components and their patterns of the two runs of Alg. 2
+BIAS = (("spat_a", "A_NZ"), ("spat_f", "F_NZ"))          # q-ddot = 0: b
+INVERSE = (("spat_aq", "AQ_NZ"), ("spat_fq", "FQ_NZ"))   # q-ddot = a: tau = M a + b
+
+
+def _parent_a(m, i, comp, acc):
     p = m.P[i]
     if p == 0:
         return {r: float(m.spat_ag[r]) for r in SPAT if m.spat_ag[r]}
-    return comp(name, nz, p)
+    return comp(*acc, p)
 
 
 def v_terms(m, i, r, k=None) -> list:
@@ -44,10 +49,10 @@ def v_terms(m, i, r, k=None) -> list:
     return terms + ([(s[r], _qd(m, i, k))] if r in s else [])
 
 
-def a_terms(m, i, r, k=None, name="spat_a", nz="A_NZ") -> list:
+def a_terms(m, i, r, k=None, acc=BIAS[0]) -> list:
     """Row r of a_i = X_up a_P(i) + v_i x s_i q-dot_i (bias acceleration)."""
     comp = _views(m, k)
-    X, ap, vi = comp("X_up", "X_UP_NZ", i), _parent_a(m, i, comp, name, nz), comp("spat_v", "V_NZ", i)
+    X, ap, vi = comp("X_up", "X_UP_NZ", i), _parent_a(m, i, comp, acc), comp("spat_v", "V_NZ", i)
     terms = [(ap[c], X[r, c]) if isinstance(ap[c], float) else (1.0, X[r, c], ap[c])
              for c in SPAT if (r, c) in X and c in ap]
     return terms + [(sg * sb, va, _qd(m, i, k)) for sg, va, sb in bilinear(CRM, r, vi, s_of(m, i))]
@@ -57,18 +62,13 @@ def aq_terms(m, i, r, k=None) -> list:
     """Row r of a_i = X_up a_P(i) + s_i q-ddot_i + v_i x s_i q-dot_i (with accelerations)."""
     s = s_of(m, i)
     own = [(s[r], T.PATTERN if k is None else m.a[i, k])] if r in s else []
-    return a_terms(m, i, r, k, "spat_aq", "AQ_NZ") + own
+    return a_terms(m, i, r, k, INVERSE[0]) + own
 
 
 def h_terms(m, i, r, k=None) -> list:
     """Row r of the momentum h_i = I_i v_i."""
     vi, I = _views(m, k)("spat_v", "V_NZ", i), I_of(m, i)
     return [(I[r, c], vi[c]) for c in SPAT if (r, c) in I and c in vi]
-
-
-
-BIAS = (("spat_a", "A_NZ"), ("spat_f", "F_NZ"))        # Alg. 2 with q-ddot = 0
-INVERSE = (("spat_aq", "AQ_NZ"), ("spat_fq", "FQ_NZ"))   # Alg. 2 with q-ddot = a
 
 
 def _force_terms(m, i, r, k, names) -> list:
