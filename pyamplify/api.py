@@ -83,10 +83,9 @@ def load_problem(path: str | Path):
 
 def demo_files(demo: str) -> tuple[Path, Path]:
     """(problem file, default data file) of a demo name such as 'acrobot'."""
-    from pyamplify.demos import DEMOS
+    from pyamplify.demos import PROBLEM_OF
 
-    problem, data = DEMOS.get(demo, (demo, demo))
-    return PROBLEMS / f"{problem}.py", DATA / f"{data}.dat"
+    return PROBLEMS / f"{PROBLEM_OF.get(demo, demo)}.py", DATA / f"{demo}.dat"
 
 
 def demo_solver(demo: str | None) -> str:

@@ -5,6 +5,7 @@ import argparse
 import json
 import sys
 
+from pyamplify.demos import DEMOS
 from pyamplify.errors import AmplifyError
 
 
@@ -137,7 +138,7 @@ def _parser() -> argparse.ArgumentParser:
                       help="put a floating-base joint chain in front of the root link")
     urdf.set_defaults(func=_cmd_urdf)
     run = sub.add_parser("run", help="solve a demo (problems/DEMO.py on data/DEMO.dat)")
-    run.add_argument("demo", nargs="?", help="demo name, e.g. acrobot")
+    run.add_argument("demo", nargs="?", help=f"demo name: {', '.join(DEMOS)}")
     run.add_argument("--problem", help="problem file (default problems/DEMO.py)")
     run.add_argument("--data", help="data file (default data/DEMO.dat)")
     run.add_argument("--solver", default=None,

@@ -1,22 +1,12 @@
-"""The demos: name -> (problem file stem in problems/, data file stem in data/), the solver
-of the demos that are not solved by Ipopt, and Amplify's published objectives."""
+"""The demos: their names, the problem file of those that share one, the solver of the
+demos that are not solved by Ipopt, and Amplify's published objectives."""
 from __future__ import annotations
 
-DEMOS: dict[str, tuple[str, str]] = {
-    "acrobot": ("acrobot", "acrobot"),
-    "cart_pole_force": ("cart_pole_force", "cart_pole_force"),
-    "cart_pole_time": ("cart_pole_time", "cart_pole_time"),
-    "moving_block": ("moving_block", "moving_block"),
-    "five_link": ("five_link", "five_link"),
-    "five_link_phc": ("five_link_phc", "five_link_phc"),
-    "biped_hzd": ("biped_hzd", "biped_hzd"),
-    "spot_jump_col3": ("spot_jump", "spot_jump_col3"),
-    "spot_jump_rk1": ("spot_jump", "spot_jump_rk1"),
-    "spot_jump_rk4": ("spot_jump", "spot_jump_rk4"),
-    "arm_reach": ("arm_reach", "arm_reach"),
-    "kinematic_car": ("kinematic_car", "kinematic_car"),
-    "grasp": ("grasp", "grasp"),
-}
+DEMOS = ("acrobot", "cart_pole_force", "cart_pole_time", "moving_block", "five_link",
+         "five_link_phc", "biped_hzd", "spot_jump_col3", "spot_jump_rk1", "spot_jump_rk4",
+         "arm_reach", "kinematic_car", "grasp")
+# demos whose problem file is not problems/<demo>.py (the data file is always data/<demo>.dat)
+PROBLEM_OF = {f"spot_jump_{t}": "spot_jump" for t in ("col3", "rk1", "rk4")}
 
 # Demos not solved by Ipopt (pyamplify.solve and `pyamplify run` without a solver).
 DEMO_SOLVERS: dict[str, str] = {"grasp": "bonmin"}
